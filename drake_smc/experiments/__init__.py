@@ -1,0 +1,1 @@
+"""Experiments: one config dataclass per experiment family, chosen in a scenario by YAML tag."""
