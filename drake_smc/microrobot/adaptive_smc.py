@@ -1,0 +1,62 @@
+"""Conventional adaptive sliding mode control of the micro-robot, (3.3.1)-(3.3.11).
+
+U = U_eq - k sgn(s) (3.3.7)-(3.3.8), U_eq of (3.3.6) with θ̂, θ̂̇ = γ (s_1 g_2 + s_2 g_4) (3.3.11).
+The discontinuous sgn makes the control chatter (Fig. 3.9); it is the baseline the AFSMC removes.
+"""
+
+from __future__ import annotations
+
+import dataclasses as dc
+
+from drake_smc.microrobot.controller_base import MicroRobotController
+from drake_smc.microrobot.model import MicroRobotModel
+from drake_smc.sliding import sgn
+from drake_smc.validation import as_finite_vector, require_positive
+
+
+@dc.dataclass
+class AdaptiveSmcConfig:
+    surface_slope: list[float] = dc.field(default_factory=lambda: [15.0, 15.0])  # λ, 1/s
+    hitting_gain: list[float] = dc.field(default_factory=lambda: [5.0, 5.0])  # k_1, k_2 (Table 3.1), m/s²
+    gamma: float = 2000.0  # γ, same units and value as AfsmcConfig.gamma
+
+    def validate(self) -> None:
+        require_positive("surface_slope", as_finite_vector("surface_slope", self.surface_slope, 2))
+        require_positive("hitting_gain", as_finite_vector("hitting_gain", self.hitting_gain, 2))
+        require_positive("gamma", self.gamma, allow_zero=True)
+
+
+class AdaptiveSmc(MicroRobotController):
+    """Continuous state (θ̂). Extra output ``sliding_surface`` (s_1, s_2)."""
+
+    def __init__(self, model: MicroRobotModel, config: AdaptiveSmcConfig | None = None, theta_initial: float | None = None):
+        cfg = config or AdaptiveSmcConfig()
+        cfg.validate()
+        th0 = model.theta if theta_initial is None else float(theta_initial)
+        super().__init__(model, [th0], "controller")
+        self.config = cfg
+        self._lam = tuple(map(float, cfg.surface_slope))
+        self._k = tuple(map(float, cfg.hitting_gain))
+        self._gamma = float(cfg.gamma)
+        self.DeclareVectorOutputPort("sliding_surface", 2, self.CalcSlidingSurface)
+
+    def _surfaces(self, xh, xd):
+        e1, de1, e2, de2 = self.errors(xh, xd)
+        return de1 + self._lam[0] * e1, de2 + self._lam[1] * e2, de1, de2
+
+    def _control(self, t, xh, xd, ad, adaptive):
+        s1, s2, de1, de2 = self._surfaces(xh, xd)
+        th = adaptive[0]
+        f2, f4, g2, g4 = self.model.f_and_g(t, *xh)
+        u1 = -f2 - g2 * th + ad[0] - self._lam[0] * de1 - self._k[0] * sgn(s1)
+        u2 = -f4 - g4 * th + ad[1] - self._lam[1] * de2 - self._k[1] * sgn(s2)
+        return u1, u2
+
+    def _adaptation(self, t, xh, xd, adaptive):
+        s1, s2, _, _ = self._surfaces(xh, xd)
+        g2, g4 = self.model.g_only(t, xh[0], xh[2])
+        return [self._gamma * (s1 * g2 + s2 * g4)]
+
+    def CalcSlidingSurface(self, context, output):
+        s1, s2, _, _ = self._surfaces(self._xh.Eval(context).tolist(), self._xd.Eval(context).tolist())
+        output.SetFromVector([s1, s2])

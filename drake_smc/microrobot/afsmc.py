@@ -1,0 +1,109 @@
+"""Adaptive fuzzy sliding mode control (AFSMC) of the micro-robot, thesis section 3.3.
+
+Per axis i (i = 1: x, i = 2: z), with s_i = ė_i + λ_i e_i (3.3.1):
+
+- equivalent control (3.3.6): U_eq = -f - g θ̂ + ẍ_d - λ (ẋ̂ - ẋ_d);
+- fuzzy hitting law (3.3.13)-(3.3.15): triangular input sets N, Z, P on s with breakpoints
+  (S_b, 0, S_a), singleton outputs (-r̂, 0, +r̂), centre-of-gravity defuzzification:
+  U_f = r̂ (w_1 - w_3);
+- control (3.3.16): U = U_eq - U_f, applied as the gradient u = U / a;
+- adaptation (3.3.28): r̂̇_i = s_i (w_1 - w_3) / α; (3.3.11): θ̂̇ = γ (s_1 g_2 + s_2 g_4), one θ̂
+  shared by both axes (the Lyapunov function V_1 + V_2 has one θ̃²/(2γ) term).
+"""
+
+from __future__ import annotations
+
+import dataclasses as dc
+
+import numpy as np
+
+from drake_smc.microrobot.controller_base import MicroRobotController
+from drake_smc.microrobot.model import MicroRobotModel
+from drake_smc.validation import as_finite_vector, require_positive
+
+
+def fuzzy_firing_strengths(s, s_a: float, s_b: float):
+    """Firing strengths (w_1, w_2, w_3) of rules P, Z, N for the triangular input sets of Fig. 3.2(a)
+    with breakpoints S_b < 0 < S_a (3.3.13 and Conditions 1-4). w_1 + w_2 + w_3 = 1."""
+    s = np.asarray(s, dtype=float)
+    w1 = np.clip(s / s_a, 0.0, 1.0)
+    w3 = np.clip(s / s_b, 0.0, 1.0)
+    return w1, 1.0 - w1 - w3, w3
+
+
+def fuzzy_hitting_law(s, r, s_a: float, s_b: float):
+    """U_f = r (w_1 - w_3) (3.3.15), the defuzzified hitting control (m/s²)."""
+    w1, _, w3 = fuzzy_firing_strengths(s, s_a, s_b)
+    return np.asarray(r) * (w1 - w3)
+
+
+def _phi(s: float, s_a: float, s_b: float) -> float:
+    """w_1 - w_3 for a float (lean path of fuzzy_firing_strengths)."""
+    if s > 0.0:
+        return 1.0 if s >= s_a else s / s_a
+    return -1.0 if s <= s_b else -s / s_b
+
+
+@dc.dataclass
+class AfsmcConfig:
+    """Gains of Table 3.1. ``gamma`` is in our units (θ = 1/ε, dimensionless): see the notes."""
+
+    surface_slope: list[float] = dc.field(default_factory=lambda: [15.0, 15.0])  # λ_1, λ_2, 1/s
+    alpha: float = 10.0  # α of (3.3.25), s²/m² ... (3.3.28)
+    gamma: float = 2000.0  # γ of (3.3.11), s⁴/m² (ours; Table 3.1's 1e13 is in unstated units)
+    s_a: float = 0.001  # S_a, m/s
+    s_b: float = -0.001  # S_b, m/s
+    fuzzy_initial: list[float] = dc.field(default_factory=lambda: [150.0, 150.0])  # r̂_1(0), r̂_2(0), m/s²
+
+    def validate(self) -> None:
+        lam = as_finite_vector("surface_slope", self.surface_slope, 2)
+        require_positive("surface_slope", lam)
+        require_positive("alpha", self.alpha)
+        require_positive("gamma", self.gamma, allow_zero=True)
+        require_positive("s_a", self.s_a)
+        if not self.s_b < 0:
+            raise ValueError(f"s_b must be < 0 m/s, got {self.s_b}")
+        require_positive("fuzzy_initial", as_finite_vector("fuzzy_initial", self.fuzzy_initial, 2))
+
+
+class AdaptiveFuzzySmc(MicroRobotController):
+    """AFSMC (3.3.16) with adaptive r̂ (3.3.28) and θ̂ (3.3.11). Continuous state (r̂_1, r̂_2, θ̂).
+    Extra output ``sliding_surface`` (s_1, s_2)."""
+
+    def __init__(self, model: MicroRobotModel, config: AfsmcConfig | None = None, theta_initial: float | None = None):
+        cfg = config or AfsmcConfig()
+        cfg.validate()
+        th0 = model.theta if theta_initial is None else float(theta_initial)
+        super().__init__(model, [*map(float, cfg.fuzzy_initial), th0], "controller")
+        self.config = cfg
+        self._lam = tuple(map(float, cfg.surface_slope))
+        self._inv_alpha = 1.0 / cfg.alpha
+        self._gamma = float(cfg.gamma)
+        self._sa, self._sb = float(cfg.s_a), float(cfg.s_b)
+        self.DeclareVectorOutputPort("sliding_surface", 2, self.CalcSlidingSurface)
+
+    def _surfaces(self, xh, xd):
+        e1, de1, e2, de2 = self.errors(xh, xd)
+        return de1 + self._lam[0] * e1, de2 + self._lam[1] * e2, de1, de2
+
+    def _control(self, t, xh, xd, ad, adaptive):
+        s1, s2, de1, de2 = self._surfaces(xh, xd)
+        r1, r2, th = adaptive
+        f2, f4, g2, g4 = self.model.f_and_g(t, *xh)
+        u1 = -f2 - g2 * th + ad[0] - self._lam[0] * de1 - r1 * _phi(s1, self._sa, self._sb)
+        u2 = -f4 - g4 * th + ad[1] - self._lam[1] * de2 - r2 * _phi(s2, self._sa, self._sb)
+        return u1, u2
+
+    def _adaptation(self, t, xh, xd, adaptive):
+        s1, s2, _, _ = self._surfaces(xh, xd)
+        g2, g4 = self.model.g_only(t, xh[0], xh[2])
+        ia = self._inv_alpha
+        return [
+            ia * s1 * _phi(s1, self._sa, self._sb),
+            ia * s2 * _phi(s2, self._sa, self._sb),
+            self._gamma * (s1 * g2 + s2 * g4),
+        ]
+
+    def CalcSlidingSurface(self, context, output):
+        s1, s2, _, _ = self._surfaces(self._xh.Eval(context).tolist(), self._xd.Eval(context).tolist())
+        output.SetFromVector([s1, s2])

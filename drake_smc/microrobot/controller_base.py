@@ -1,0 +1,82 @@
+"""Plumbing shared by the micro-robot's tracking controllers (AFSMC, adaptive SMC, backstepping).
+
+Every controller is a LeafSystem with
+
+- inputs ``estimated_state`` (x̂, ẋ̂, ẑ, ż̂) in the plant's layout, ``desired_state``
+  (x_d, z_d, ẋ_d, ż_d) in Drake's (q, v) layout and ``desired_acceleration`` (ẍ_d, z̈_d);
+- continuous state: its adaptive parameters, the last entry being θ̂, the estimate of θ = 1/ε
+  (the electrostatic force (2.2.17) is ∝ 1/ε, so the model (3.2.2) is linear in θ = 1/ε);
+- outputs ``magnetic_gradient`` (u = U/a, T/m), ``parameter_estimate`` (θ̂) and
+  ``estimated_permittivity`` (ε̂ = 1/θ̂), the last two state-only.
+
+Subclasses implement ``_control(t, xh, xd, ad, adaptive) -> (U1, U2)`` (m/s²) and
+``_adaptation(t, xh, xd, adaptive) -> list`` (the time derivatives of the adaptive states).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from drake_smc.microrobot.model import MicroRobotModel
+
+
+class MicroRobotController(LeafSystem):
+    def __init__(self, model: MicroRobotModel, adaptive_initial: list[float], name: str):
+        super().__init__()
+        self.model = model
+        self._inv_a = 1.0 / model.a
+        self._xh = self.DeclareVectorInputPort("estimated_state", 4)
+        self._xd = self.DeclareVectorInputPort("desired_state", 4)
+        self._ad = self.DeclareVectorInputPort("desired_acceleration", 2)
+        n = len(adaptive_initial)
+        self._theta_i = n - 1
+        self._index = self.DeclareContinuousState(BasicVector(np.asarray(adaptive_initial, float)), 0, 0, n)
+        state_only = {self.all_state_ticket()}
+        self.DeclareVectorOutputPort("magnetic_gradient", 2, self.CalcMagneticGradient)
+        self.DeclareVectorOutputPort(
+            "parameter_estimate", 1, self.CalcParameterEstimate, prerequisites_of_calc=state_only
+        )
+        self.DeclareVectorOutputPort(
+            "estimated_permittivity", 1, self.CalcPermittivity, prerequisites_of_calc=state_only
+        )
+        self.DeclareStateOutputPort("adaptive_state", self._index)
+        self.set_name(name)
+
+    def _inputs(self, context):
+        return (
+            self._xh.Eval(context).tolist(),
+            self._xd.Eval(context).tolist(),
+            self._ad.Eval(context).tolist(),
+            context.get_continuous_state_vector().CopyToVector().tolist(),
+        )
+
+    def CalcMagneticGradient(self, context, output):
+        xh, xd, ad, adaptive = self._inputs(context)
+        u1, u2 = self._control(context.get_time(), xh, xd, ad, adaptive)
+        output.SetFromVector([u1 * self._inv_a, u2 * self._inv_a])
+
+    def CalcParameterEstimate(self, context, output):
+        output.SetAtIndex(0, context.get_continuous_state_vector().GetAtIndex(self._theta_i))
+
+    def CalcPermittivity(self, context, output):
+        th = context.get_continuous_state_vector().GetAtIndex(self._theta_i)
+        output.SetAtIndex(0, 1.0 / th if th != 0.0 else np.inf)
+
+    def DoCalcTimeDerivatives(self, context, derivatives):
+        xh, xd, _, adaptive = self._inputs(context)
+        derivatives.get_mutable_vector().SetFromVector(
+            self._adaptation(context.get_time(), xh, xd, adaptive)
+        )
+
+    # errors (3.2.5)-(3.2.6) -----------------------------------------------------------------
+    @staticmethod
+    def errors(xh, xd) -> tuple[float, float, float, float]:
+        """(e1, ė1, e2, ė2): position and velocity tracking errors along x and z."""
+        return xh[0] - xd[0], xh[1] - xd[2], xh[2] - xd[1], xh[3] - xd[3]
+
+    def _control(self, t, xh, xd, ad, adaptive):  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def _adaptation(self, t, xh, xd, adaptive):  # pragma: no cover - abstract
+        raise NotImplementedError

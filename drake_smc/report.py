@@ -1,0 +1,190 @@
+"""The reproduction report: ``report.md`` and a self-contained ``report.html`` (figures embedded),
+one section per thesis chapter, every table with our numbers beside the thesis's, every figure,
+each diagram's picture and the notes of ``docs/thesis_notes.md`` that concern the chapter."""
+
+import base64
+import datetime as _dt
+import json
+import re
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import markdown
+
+import drake_smc
+from drake_smc.experiments.base import Table
+from drake_smc.runner import (
+    TaskOutcome,
+    _drake_version,
+    run_dir_for,
+    sweep_table,
+    write_text_atomic,
+)
+from drake_smc.scenario import ScenarioFile
+
+CHAPTERS = {
+    0: "Other experiments",
+    1: "Chapter 1 — Introduction: sliding mode control",
+    2: "Chapter 2 — Nonlinear model of the ferromagnetic micro-robot",
+    3: "Chapter 3 — Adaptive fuzzy SMC of the MRI-guided micro-robot",
+    4: "Chapter 4 — Dynamic model of the Barrett WAM and tracking control",
+    5: "Chapter 5 — Nonsingular fast terminal SMC",
+    6: "Chapter 6 — Optimal SMC from a single-network adaptive critic",
+    7: "Chapter 7 — Conclusions",
+}
+
+NOTES_PATH = Path(drake_smc.__file__).resolve().parent.parent / "docs" / "thesis_notes.md"
+
+
+def notes_by_chapter(path: Path = NOTES_PATH) -> dict[int, list[str]]:
+    """Split the notes file at its level-2 headings; a section goes to every chapter its heading
+    names ("Chapter 4", "Chapters 2-3", "ch. 5")."""
+    if not path.is_file():
+        return {}
+    out: dict[int, list[str]] = {}
+    sections = re.split(r"(?m)^(?=## )", path.read_text())
+    for section in sections:
+        if not section.startswith("## "):
+            continue
+        heading = section.splitlines()[0]
+        chapters: set[int] = set()
+        for m in re.finditer(r"(?:[Cc]hapters?|ch\.)\s*(\d)(?:\s*(?:-|–|and|,|&)\s*(\d))?", heading):
+            lo = int(m.group(1))
+            hi = int(m.group(2)) if m.group(2) else lo
+            chapters.update(range(lo, hi + 1))
+        for c in chapters:
+            out.setdefault(c, []).append("#" + section.strip())  # demote to level 3
+    return out
+
+
+def _read_record(run_dir: Path) -> dict[str, Any] | None:
+    try:
+        return json.loads((run_dir / "metrics.json").read_text())
+    except (OSError, ValueError):
+        return None
+
+
+def _table_from_json(d: dict[str, Any]) -> Table:
+    return Table(d.get("name", ""), d.get("title", ""), d.get("columns", []), d.get("rows", []), d.get("notes", ""))
+
+
+def _rel(path: Path, root: Path) -> str:
+    return path.relative_to(root).as_posix()
+
+
+def build_report_markdown(
+    out: Path, scenario_files: Sequence[ScenarioFile], outcomes: Sequence[TaskOutcome], wall_time: float
+) -> str:
+    out = Path(out)
+    status = {(o.scenario, o.label): o for o in outcomes}
+    n_ran = sum(o.status == "ran" for o in outcomes)
+    n_cached = sum(o.status == "cached" for o in outcomes)
+    n_failed = sum(o.status == "failed" for o in outcomes)
+    lines = [
+        '# Reproduction of "Sliding Mode Control Strategies for Robotic Systems" (2015)',
+        "",
+        f"Generated {_dt.datetime.now(_dt.UTC).strftime('%Y-%m-%d %H:%M UTC')} by drake_smc "
+        f"{drake_smc.__version__} (Drake {_drake_version()}): {len(outcomes)} runs "
+        f"({n_ran} ran, {n_cached} cached, {n_failed} failed) in {wall_time:.1f} s wall.",
+        "",
+        "Every table shows our number beside the thesis's where the thesis gives one; "
+        "`diff (%)` is (ours − thesis)/|thesis|. Units are in the column headers.",
+        "",
+        "## Summary",
+        "",
+        "| scenario | chapter | runs | status | wall time (s) | description |",
+        "|---|---|---|---|---|---|",
+    ]
+    for sf in scenario_files:
+        outs = [status.get((sf.name, p.label)) for p in sf.points]
+        failed = sum(1 for o in outs if o is None or o.status == "failed")
+        wall = sum(o.wall_time for o in outs if o is not None)
+        state = "ok" if failed == 0 else f"{failed} failed"
+        lines.append(f"| [{sf.name}](#{sf.name}) | {sf.chapter} | {len(sf.points)} | {state} | {wall:.1f} | "
+                     f"{sf.description} |")
+    notes = notes_by_chapter()
+    chapters = sorted({sf.chapter for sf in scenario_files} | set(notes))
+    for chapter in chapters:
+        lines += ["", f"## {CHAPTERS.get(chapter, f'Chapter {chapter}')}", ""]
+        for sf in (s for s in scenario_files if s.chapter == chapter):
+            lines += _scenario_section(out, sf, outcomes, status)
+        if notes.get(chapter):
+            lines += ["", f"### Notes on the thesis (chapter {chapter})", ""]
+            lines += [re.sub(r"(?m)^(#+) ", r"#\1 ", n) + "\n" for n in notes[chapter]]
+    return "\n".join(lines) + "\n"
+
+
+def _scenario_section(out: Path, sf: ScenarioFile, outcomes, status) -> list[str]:
+    lines = [f'<a id="{sf.name}"></a>', "", f"### {sf.name}", "", f"{sf.description}  ",
+             f"Scenario file: `{sf.path.name}`" + (f", {len(sf.points)} runs (sweep)" if sf.sweep else ""), ""]
+    failures = [status.get((sf.name, p.label)) for p in sf.points]
+    for p, o in zip(sf.points, failures):
+        if o is None or o.status == "failed":
+            why = o.error if o else "not run"
+            lines += [f"**Run failed{' [' + p.label + ']' if p.label else ''}:** `{why}`", ""]
+    if sf.sweep is not None:
+        table = sweep_table(sf, outcomes)
+        if table is not None:
+            lines += [table.to_markdown(), ""]
+    first = _read_record(run_dir_for(out, sf, sf.points[0]))
+    records = [first] if sf.sweep is not None else [first]
+    for rec in records:
+        if rec is None:
+            continue
+        run_dir = run_dir_for(out, sf, sf.points[0])
+        for t in rec.get("tables", []):
+            lines += [_table_from_json(t).to_markdown(), ""]
+        if sf.sweep is not None and rec.get("figures"):
+            lines += [f"Figures of the first run of the sweep ({sf.points[0].label}); the others are in "
+                      f"`{sf.name}/`.", ""]
+        for fig in rec.get("figures", []):
+            lines += [f"![{sf.name}: {Path(fig).stem}]({_rel(run_dir / fig, out)})", ""]
+        if "diagram.svg" in rec.get("diagram_files", []):
+            svg = _rel(run_dir / "diagram.svg", out)
+            lines += [f'<details><summary>Diagram of {sf.name}</summary><img alt="diagram of {sf.name}" '
+                      f'src="{svg}"></details>', ""]
+    return lines
+
+
+_CSS = """
+body { font-family: -apple-system, Segoe UI, Helvetica, Arial, sans-serif; max-width: 1200px; margin: 2em auto;
+       padding: 0 1em; color: #222; line-height: 1.45; }
+table { border-collapse: collapse; margin: 0.8em 0; font-size: 0.9em; }
+th, td { border: 1px solid #bbb; padding: 3px 7px; text-align: right; }
+th { background: #eef; }
+td:first-child, th:first-child { text-align: left; }
+img { max-width: 100%; }
+code { background: #f4f4f4; padding: 1px 3px; }
+h2 { border-bottom: 2px solid #446; padding-bottom: 0.2em; margin-top: 2em; }
+"""
+
+
+def markdown_to_html(md: str, root: Path) -> str:
+    """Convert the report to HTML with every local image embedded as a data URI."""
+    body = markdown.markdown(md, extensions=["tables", "fenced_code", "md_in_html"])
+
+    def _embed(m: re.Match) -> str:
+        src = m.group(2)
+        path = root / src
+        if not path.is_file():
+            return m.group(0)
+        mime = "image/svg+xml" if path.suffix == ".svg" else "image/png"
+        data = base64.b64encode(path.read_bytes()).decode()
+        return f'{m.group(1)}"data:{mime};base64,{data}"'
+
+    body = re.sub(r'(<img[^>]*?src=)"([^"]+)"', _embed, body)
+    return (
+        "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>drake_smc reproduction report</title>"
+        f"<style>{_CSS}</style></head><body>\n{body}\n</body></html>\n"
+    )
+
+
+def write_report(
+    out: Path, scenario_files: Sequence[ScenarioFile], outcomes: Sequence[TaskOutcome], wall_time: float
+) -> tuple[Path, Path]:
+    out = Path(out)
+    md = build_report_markdown(out, scenario_files, outcomes, wall_time)
+    write_text_atomic(out / "report.md", md)
+    write_text_atomic(out / "report.html", markdown_to_html(md, out))
+    return out / "report.md", out / "report.html"

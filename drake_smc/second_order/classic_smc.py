@@ -1,0 +1,36 @@
+"""The chapter-1 sliding mode controller: surface (1.1.2) ``s = ė + c e`` with ``e = x1``, and
+control (1.1.5) ``u = x1^3 - c x2 - M sgn(s)`` for the plant (1.1.1) (``f = -x1^3``), or with the
+boundary layer ``s/(|s|+ε)`` in place of ``sgn`` (text after (4.4.18))."""
+
+from __future__ import annotations
+
+from drake_smc.second_order._controller_base import SecondOrderRegulator
+from drake_smc.validation import require_positive
+
+
+def classic_smc_control(
+    x1: float, x2: float, c: float, M: float, eps: float = 0.0, f: float = 0.0
+) -> tuple[float, float]:
+    """Control (1.1.5) for a drift ``f``: ``u = -f - c x2 - M sgn(s)``; returns ``(u, s)``.
+
+    For (1.1.1) ``f = -x1^3`` and this is exactly ``x1^3 - c x2 - M sgn(s)``.
+    """
+    s = x2 + c * x1
+    switch = s / (abs(s) + eps) if eps > 0 else (1.0 if s > 0 else (-1.0 if s < 0 else 0.0))
+    return -f - c * x2 - M * switch, s
+
+
+class ClassicSmcController(SecondOrderRegulator):
+    """LeafSystem wrapper of :func:`classic_smc_control` for the plant with ``f = -a3 x1^3``."""
+
+    def __init__(self, c: float, M: float, eps: float = 0.0, cubic_coefficient: float = 1.0):
+        require_positive("c", c)
+        require_positive("M", M)
+        require_positive("eps (boundary layer width)", eps, allow_zero=True)
+        super().__init__("smc_controller")
+        self.c, self.M, self.eps = float(c), float(M), float(eps)
+        self.cubic_coefficient = float(cubic_coefficient)
+
+    def _law(self, x1: float, x2: float) -> tuple[float, float]:
+        f = -self.cubic_coefficient * x1 * x1 * x1
+        return classic_smc_control(x1, x2, self.c, self.M, self.eps, f)

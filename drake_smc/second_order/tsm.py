@@ -1,0 +1,96 @@
+"""The conventional TSM law (5.2.4) on the surface (5.2.2), and the singularity it suffers.
+
+``u = -(f(x) + β (q/p) x1^{q/p-1} x2 + (ζ + η) sgn(s))``, ``s = x2 + β sig^{q/p}(x1)``. Since
+``q/p - 1 < 0``, ``u → ∞`` as ``x1 → 0`` with ``x2 ≠ 0`` (text after (5.2.4)). ``x1^{q/p-1}``
+with odd ``p, q`` has an even numerator ``q - p`` and equals ``|x1|^{q/p-1}``.
+
+The state can stay finite through that point (the singular term is integrable in ``x1``), so
+watching the state is not enough: the controller itself raises :class:`ControlSingularity`
+(a ``RuntimeError``, which :func:`drake_smc.simulation.simulate` reports as
+``SimulationDiverged`` naming the time and state) once ``|u|`` exceeds ``control_bound``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, Context
+
+from drake_smc.second_order._controller_base import SecondOrderRegulator
+from drake_smc.sliding import check_terminal_exponents
+from drake_smc.validation import require_positive
+
+
+class ControlSingularity(RuntimeError):
+    """The control law became non-finite or exceeded its bound; carries time, state and u."""
+
+    def __init__(self, message: str, time: float, state: np.ndarray, control: float):
+        super().__init__(message)
+        self.time = time
+        self.state = state
+        self.control = control
+
+
+def tsm_control(
+    x1: float, x2: float, beta: float, p: int, q: int, gain: float, eps: float = 0.0, f: float = 0.0
+) -> tuple[float, float]:
+    """Control law (5.2.4) and sliding variable (5.2.2): returns ``(u, s)``.
+
+    ``gain`` is ``ζ + η``; ``eps > 0`` swaps ``sgn`` for the boundary layer. At ``x1 = 0`` with
+    ``x2 ≠ 0`` the law is infinite and ``u = ±inf`` is returned (not an exception).
+    """
+    c = q / p
+    ax1 = abs(x1)
+    s = x2 + beta * math.copysign(ax1**c, x1)
+    switch = s / (abs(s) + eps) if eps > 0 else (1.0 if s > 0 else (-1.0 if s < 0 else 0.0))
+    if ax1 == 0.0:
+        singular = 0.0 if x2 == 0.0 else math.copysign(math.inf, x2)
+    else:
+        singular = beta * c * ax1 ** (c - 1.0) * x2
+    return -(f + singular + gain * switch), s
+
+
+class TsmController(SecondOrderRegulator):
+    """LeafSystem wrapper of :func:`tsm_control`; raises :class:`ControlSingularity` when
+    ``|u| > control_bound`` or u is non-finite."""
+
+    def __init__(
+        self,
+        beta: float,
+        p: int,
+        q: int,
+        gain: float,
+        eps: float = 0.0,
+        cubic_coefficient: float = 0.0,
+        control_bound: float = 1e6,
+    ):
+        check_terminal_exponents(p, q, nonsingular=False)
+        require_positive("beta", beta)
+        require_positive("gain (zeta + eta)", gain)
+        require_positive("eps (boundary layer width)", eps, allow_zero=True)
+        require_positive("control_bound", control_bound)
+        super().__init__("tsm_controller")
+        self.beta, self.p, self.q = float(beta), int(p), int(q)
+        self.gain, self.eps = float(gain), float(eps)
+        self.cubic_coefficient = float(cubic_coefficient)
+        self.control_bound = float(control_bound)
+
+    def _law(self, x1: float, x2: float) -> tuple[float, float]:
+        f = -self.cubic_coefficient * x1 * x1 * x1
+        return tsm_control(x1, x2, self.beta, self.p, self.q, self.gain, self.eps, f)
+
+    def _calc_actuation(self, context: Context, output: BasicVector) -> None:
+        x = self._x.Eval(context)
+        u = self._law(float(x[0]), float(x[1]))[0]
+        if not abs(u) <= self.control_bound:  # also catches NaN
+            t = context.get_time()
+            raise ControlSingularity(
+                f"TSM control (5.2.4) singular at t = {t:.6g} s: u = {u:.4g} exceeds the bound "
+                f"±{self.control_bound:g} at state x = [{x[0]:.6g}, {x[1]:.6g}] "
+                "(x1 → 0 with x2 ≠ 0)",
+                t,
+                np.array([x[0], x[1]]),
+                u,
+            )
+        output.SetAtIndex(0, u)

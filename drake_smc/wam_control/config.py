@@ -1,0 +1,116 @@
+"""Scenario-side configuration of the WAM tracking controllers (YAML tags = class names).
+
+``!Backstepping {k1, k2}``, ``!BoundaryLayerSmc {lam, k, eps}``, ``!Ntsmc {b, k, p, q, ...}``,
+``!Nftsmc {a, b, k, p, q, rho, gamma, eps, alpha_rule, error_bound}``. Each ``make(nominal)`` builds
+the matching LeafSystem of :mod:`drake_smc.wam_control.controllers`; gains are per-joint lists
+(one entry broadcasts to every joint). Defaults are the gains used in our scenario files; the
+chapter-5 ones (K = 10, A = 5, B = 0.2, p/q = 5/3, ε = 0.01) are the thesis's (§5.6).
+"""
+
+from __future__ import annotations
+
+import dataclasses as dc
+
+import numpy as np
+
+from drake_smc.wam_control import controllers, laws
+from drake_smc.wam_control.nominal import NominalModel
+
+
+def _four(value: float) -> list[float]:
+    return [float(value)] * 4
+
+
+def _gain(name: str, value: list[float], n: int) -> np.ndarray:
+    arr = np.asarray(value, dtype=float).ravel()
+    if arr.size == 1:
+        arr = np.full(n, arr[0])
+    return laws.check_gains(name, arr, n)
+
+
+@dc.dataclass
+class Backstepping:
+    """Backstepping (4.4.11): gains K1 = diag(k1), K2 = diag(k2), 1/s."""
+
+    k1: list[float] = dc.field(default_factory=lambda: _four(5.0))
+    k2: list[float] = dc.field(default_factory=lambda: _four(5.0))
+
+    def make(self, nominal: NominalModel | None, n: int = 4) -> controllers.Backstepping:
+        return controllers.Backstepping(_gain("k1", self.k1, n), _gain("k2", self.k2, n), nominal, n)
+
+    def label(self) -> str:
+        return "Backstepping"
+
+
+@dc.dataclass
+class BoundaryLayerSmc:
+    """SMC (4.4.18), boundary layer ``s/(|s|+ε)``: λ (1/s), K (rad/s²), ε (rad/s)."""
+
+    lam: list[float] = dc.field(default_factory=lambda: _four(5.0))
+    k: list[float] = dc.field(default_factory=lambda: _four(5.0))
+    eps: float = 0.05
+    switching: str = "per_joint"  # "per_joint" | "vector" | "sign"
+
+    def make(self, nominal: NominalModel | None, n: int = 4) -> controllers.BoundaryLayerSmc:
+        return controllers.BoundaryLayerSmc(
+            _gain("lam", self.lam, n), _gain("k", self.k, n), self.eps, nominal, n, self.switching
+        )
+
+    def label(self) -> str:
+        return "SMC" if self.switching != "sign" else "SMC (sgn)"
+
+
+@dc.dataclass
+class Ntsmc:
+    """Nonsingular terminal SMC per joint (5.2.7): s = e + B sig^{p/q}(ė)."""
+
+    b: list[float] = dc.field(default_factory=lambda: _four(0.2))
+    k: list[float] = dc.field(default_factory=lambda: _four(10.0))
+    p: int = 5
+    q: int = 3
+    eps: float = 0.01
+    rho: float = 0.0
+    gamma: float = 0.0
+    switching: str = "per_joint"
+
+    def make(self, nominal: NominalModel | None, n: int = 4) -> controllers.NonsingularTerminalSmc:
+        return controllers.NonsingularTerminalSmc(
+            _gain("b", self.b, n), _gain("k", self.k, n), self.p, self.q, self.eps, self.rho,
+            self.gamma, nominal, n, self.switching,
+        )  # fmt: skip
+
+    def label(self) -> str:
+        return "NTSMC"
+
+
+@dc.dataclass
+class Nftsmc:
+    """NFTSMC (5.5.2), (5.5.3). ``alpha_rule: true`` replaces ``a`` by the rule of 5.5,
+    ``α_i = 1/error_bound^{p/q-1}`` with ``error_bound`` the a-priori max |e_i| (rad)."""
+
+    a: list[float] = dc.field(default_factory=lambda: _four(5.0))
+    b: list[float] = dc.field(default_factory=lambda: _four(0.2))
+    k: list[float] = dc.field(default_factory=lambda: _four(10.0))
+    p: int = 5
+    q: int = 3
+    eps: float = 0.01
+    rho: float = 0.0
+    gamma: float = 0.0
+    switching: str = "per_joint"
+    alpha_rule: bool = False
+    error_bound: list[float] = dc.field(default_factory=lambda: _four(0.1))
+
+    def make(self, nominal: NominalModel | None, n: int = 4) -> controllers.NonsingularFastTerminalSmc:
+        kw = dict(b=_gain("b", self.b, n), k=_gain("k", self.k, n), p=self.p, q=self.q, eps=self.eps,
+                  rho=self.rho, gamma=self.gamma, nominal=nominal, num_joints=n,
+                  switching=self.switching)  # fmt: skip
+        if self.alpha_rule:
+            return controllers.NonsingularFastTerminalSmc(error_bound=_gain("error_bound", self.error_bound, n), **kw)
+        return controllers.NonsingularFastTerminalSmc(a=_gain("a", self.a, n), **kw)
+
+    def label(self) -> str:
+        return "NFTSMC"
+
+
+ControllerConfig = Backstepping | BoundaryLayerSmc | Ntsmc | Nftsmc
+CONTROLLER_TYPES = (Backstepping, BoundaryLayerSmc, Ntsmc, Nftsmc)

@@ -1,0 +1,214 @@
+"""WAM tracking controllers as Drake LeafSystems: thin wrappers around :mod:`.laws`.
+
+Every controller has the same ports:
+
+* inputs ``estimated_state`` ``[q; q̇]`` (2n) and ``desired_state`` ``[q_d; q̇_d; q̈_d]`` (3n);
+* outputs ``actuation`` (τ = M v + C + G from the nominal model, n), ``sliding_surface`` (S, n),
+  ``effort_without_gravity`` (τ - G(q), what the thesis reports since the WAM compensates gravity
+  itself, n) and ``desired_acceleration`` (the law's v, n: feed it to Drake's ``InverseDynamics``
+  to compute τ in C++ instead of through ``actuation``).
+
+The law is evaluated once per context into a cache entry that every output reads, so a logger
+asking for S or τ - G at a step costs no second evaluation. Gains are validated at construction.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import Context, LeafSystem, ValueProducer
+
+from drake_smc.validation import require_choice, require_positive
+from drake_smc.wam_control import laws
+from drake_smc.wam_control.nominal import NominalModel
+
+
+class _TrackingController(LeafSystem):
+    """Shared ports and caching; subclasses set ``self._law(e, ė, q̈_d) -> (v, S)``."""
+
+    def __init__(self, nominal: NominalModel | None, num_joints: int | None = None) -> None:
+        super().__init__()
+        n = num_joints if num_joints is not None else (nominal.num_joints if nominal else 4)
+        self.num_joints = n
+        self.nominal = nominal
+        self._state_port = self.DeclareVectorInputPort("estimated_state", 2 * n)
+        self._desired_port = self.DeclareVectorInputPort("desired_state", 3 * n)
+        inputs = {
+            self.input_port_ticket(self._state_port.get_index()),
+            self.input_port_ticket(self._desired_port.get_index()),
+        }
+        # [v; S] from the law, and [τ; τ - G] from the nominal model, each computed once per context.
+        self._law_cache = self.DeclareCacheEntry(
+            "law [v; S]",
+            ValueProducer(allocate=lambda: AbstractValue.Make(np.zeros(2 * n)), calc=self._calc_law),
+            inputs,
+        )
+        self._torque_cache = self.DeclareCacheEntry(
+            "torque [tau; tau - G]",
+            ValueProducer(allocate=lambda: AbstractValue.Make(np.zeros(2 * n)), calc=self._calc_torque),
+            {self._law_cache.ticket(), *inputs},
+        )
+        law, torque = {self._law_cache.ticket()}, {self._torque_cache.ticket()}
+        self.DeclareVectorOutputPort("actuation", n, self._calc_actuation, torque)
+        self.DeclareVectorOutputPort("sliding_surface", n, self._calc_surface, law)
+        self.DeclareVectorOutputPort("effort_without_gravity", n, self._calc_effort, torque)
+        self.DeclareVectorOutputPort("desired_acceleration", n, self._calc_acceleration, law)
+
+    # The law: overridden per controller.
+    def _law(self, e: np.ndarray, e_dot: np.ndarray, qdd_d: np.ndarray):
+        raise NotImplementedError
+
+    def _calc_law(self, context: Context, value: AbstractValue) -> None:
+        n = self.num_joints
+        x = self._state_port.Eval(context)
+        d = self._desired_port.Eval(context)
+        v, s = self._law(x[:n] - d[:n], x[n:] - d[n : 2 * n], d[2 * n :])
+        out = value.get_mutable_value()
+        out[:n] = v
+        out[n:] = s
+
+    def _calc_torque(self, context: Context, value: AbstractValue) -> None:
+        if self.nominal is None:
+            raise RuntimeError(
+                f"{type(self).__name__}: no nominal model was given, so only the ports "
+                "desired_acceleration and sliding_surface are available"
+            )
+        n = self.num_joints
+        x = self._state_port.Eval(context)
+        v = self._law_cache.Eval(context)[:n]
+        tau, effort = self.nominal.torque_and_effort(x[:n], x[n:], v)
+        out = value.get_mutable_value()
+        out[:n] = tau
+        out[n:] = effort
+
+    def _calc_actuation(self, context: Context, output) -> None:
+        output.SetFromVector(self._torque_cache.Eval(context)[: self.num_joints])
+
+    def _calc_effort(self, context: Context, output) -> None:
+        output.SetFromVector(self._torque_cache.Eval(context)[self.num_joints :])
+
+    def _calc_surface(self, context: Context, output) -> None:
+        output.SetFromVector(self._law_cache.Eval(context)[self.num_joints :])
+
+    def _calc_acceleration(self, context: Context, output) -> None:
+        output.SetFromVector(self._law_cache.Eval(context)[: self.num_joints])
+
+    def get_estimated_state_input_port(self):
+        return self._state_port
+
+    def get_desired_state_input_port(self):
+        return self._desired_port
+
+
+def _check_switching(eps: float, switching: str) -> None:
+    require_positive("eps", eps)
+    require_choice("switching", switching, laws.SWITCHING_MODES)
+
+
+class Backstepping(_TrackingController):
+    """Backstepping control (4.4.5), (4.4.9), (4.4.11); ``sliding_surface`` is e2 = ė + K1 e."""
+
+    def __init__(self, k1, k2, nominal: NominalModel | None = None, num_joints: int | None = None):
+        super().__init__(nominal, num_joints)
+        n = self.num_joints
+        self.k1 = laws.check_gains("k1", k1, n)
+        self.k2 = laws.check_gains("k2", k2, n)
+        k1v, k2v = self.k1, self.k2
+        self._law = lambda e, ed, qdd: laws.backstepping_acceleration(e, ed, qdd, k1v, k2v)
+        self.set_name("backstepping")
+
+
+class BoundaryLayerSmc(_TrackingController):
+    """Sliding-mode control (4.4.13), (4.4.18) with the boundary layer ``s_i/(|s_i| + ε)``."""
+
+    def __init__(
+        self,
+        lam,
+        k,
+        eps: float = 0.05,
+        nominal: NominalModel | None = None,
+        num_joints: int | None = None,
+        switching: str = "per_joint",
+    ):
+        super().__init__(nominal, num_joints)
+        n = self.num_joints
+        self.lam = laws.check_gains("lam", lam, n)
+        self.k = laws.check_gains("k", k, n)
+        _check_switching(eps, switching)
+        self.eps, self.switching = float(eps), switching
+        lam_v, k_v, eps_v = self.lam, self.k, self.eps
+        self._law = lambda e, ed, qdd: laws.boundary_layer_smc_acceleration(
+            e, ed, qdd, lam_v, k_v, eps_v, switching
+        )
+        self.set_name("boundary_layer_smc")
+
+
+class NonsingularTerminalSmc(_TrackingController):
+    """Nonsingular terminal SMC per joint, surface (5.2.7) ``s = e + B sig^{p/q}(ė)``."""
+
+    def __init__(
+        self,
+        b,
+        k,
+        p: int = 5,
+        q: int = 3,
+        eps: float = 0.01,
+        rho: float = 0.0,
+        gamma: float = 0.0,
+        nominal: NominalModel | None = None,
+        num_joints: int | None = None,
+        switching: str = "per_joint",
+    ):
+        super().__init__(nominal, num_joints)
+        n = self.num_joints
+        self.b = laws.check_gains("b", b, n)
+        self.k = laws.check_gains("k", k, n)
+        laws.check_terminal_gains(p, q, eps, rho, gamma, switching)
+        self.p, self.q, self.eps, self.rho, self.gamma = int(p), int(q), float(eps), rho, gamma
+        b_v, k_v = self.b, self.k
+        pi, qi, eps_v, rg = self.p, self.q, self.eps, float(rho)
+        self._law = lambda e, ed, qdd: laws.ntsmc_acceleration(
+            e, ed, qdd, b_v, k_v, pi, qi, rho=rg, gamma=float(gamma), eps=eps_v, switching=switching
+        )
+        self.set_name("ntsmc")
+
+
+class NonsingularFastTerminalSmc(_TrackingController):
+    """Nonsingular fast terminal SMC: surface (5.5.2), control law (5.5.3).
+
+    ``a`` is the diagonal of A; give ``error_bound`` (the a-priori max |e_i|, rad) instead to
+    choose it by the rule of 5.5, ``α_i = 1/(max|e_i|)^{p/q-1}``.
+    """
+
+    def __init__(
+        self,
+        a=None,
+        b=0.2,
+        k=10.0,
+        p: int = 5,
+        q: int = 3,
+        eps: float = 0.01,
+        rho: float = 0.0,
+        gamma: float = 0.0,
+        nominal: NominalModel | None = None,
+        num_joints: int | None = None,
+        switching: str = "per_joint",
+        error_bound=None,
+    ):
+        super().__init__(nominal, num_joints)
+        n = self.num_joints
+        laws.check_terminal_gains(p, q, eps, rho, gamma, switching)
+        if (a is None) == (error_bound is None):
+            raise ValueError("NonsingularFastTerminalSmc: give exactly one of a (diag of A) or error_bound")
+        if a is None:
+            a = laws.nftsm_alpha(laws.check_gains("error_bound", error_bound, n), p, q)
+        self.a = laws.check_gains("a", a, n)
+        self.b = laws.check_gains("b", b, n)
+        self.k = laws.check_gains("k", k, n)
+        self.p, self.q, self.eps, self.rho, self.gamma = int(p), int(q), float(eps), rho, gamma
+        a_v, b_v, k_v = self.a, self.b, self.k
+        pi, qi, eps_v, r, g = self.p, self.q, self.eps, float(rho), float(gamma)
+        self._law = lambda e, ed, qdd: laws.nftsmc_acceleration(
+            e, ed, qdd, a_v, b_v, k_v, pi, qi, rho=r, gamma=g, eps=eps_v, switching=switching
+        )
+        self.set_name("nftsmc")

@@ -1,0 +1,171 @@
+"""The WAM tracking diagram: reference → controller → (ZOH) → torque limits → MultibodyPlant.
+
+::
+
+    reference ──desired_state──▶ controller ──desired_acceleration──▶ inverse_dynamics ─┐
+    plant.state ──estimated_state──▶ controller, inverse_dynamics                        │ τ
+                                   (or controller.actuation for the Newton-Euler nominal) │
+    τ ──▶ [zero_order_hold, 500 Hz mode] ──▶ torque_limits (Saturation) ──▶ plant.actuation
+
+* The plant is a continuous MultibodyPlant from the WAM URDF, optionally with joint damping and
+  Coulomb friction (emulated hardware).
+* With a MultibodyPlant nominal model, τ = M v + C + G comes from Drake's C++ ``InverseDynamics``
+  (only the law v runs in Python); with the thesis's Newton-Euler nominal it comes from the
+  controller's own ``actuation`` port. ``τ - G`` is logged either way (``InverseDynamics`` in
+  gravity-compensation mode gives G in C++).
+* ``control_period = 0`` runs the law in continuous time (the thesis's simulations);
+  ``control_period = 0.002`` samples it at 500 Hz, the WAM's control rate, through a
+  ``ZeroOrderHold`` of τ (and of the logged S and τ - G, so the logs show what was held).
+* Loggers (``LogVectorOutput``): ``state``, ``reference``, ``actuation`` (the saturated τ the
+  plant receives), ``effort_without_gravity`` (τ - G) and ``sliding_surface`` (S).
+"""
+
+from __future__ import annotations
+
+import dataclasses as dc
+
+import numpy as np
+from pydrake.systems.controllers import InverseDynamics
+from pydrake.systems.framework import Diagram, DiagramBuilder, OutputPort
+from pydrake.systems.primitives import Adder, Gain, LogVectorOutput, Saturation, ZeroOrderHold
+
+from drake_smc.validation import as_finite_vector, require_choice, require_positive
+from drake_smc.wam.parameters import PARAMETER_SET_NAMES, get_parameters
+from drake_smc.wam.plant import add_wam_plant
+from drake_smc.wam_control.config import ControllerConfig, Nftsmc
+from drake_smc.wam_control.nominal import NominalModelConfig, PlantNominalModel, make_nominal_model
+from drake_smc.wam_control.references import make_sinusoid_reference
+
+NUM_JOINTS = 4
+LOG_NAMES = ("state", "reference", "actuation", "effort_without_gravity", "sliding_surface")
+
+
+@dc.dataclass
+class WamTrackingDiagramConfig:
+    """Everything :func:`make_wam_tracking_diagram` needs (SI units)."""
+
+    controller: ControllerConfig = dc.field(default_factory=Nftsmc)
+    offsets: np.ndarray = dc.field(default_factory=lambda: np.zeros(NUM_JOINTS))  # θ_i0, rad
+    amplitudes: np.ndarray = dc.field(default_factory=lambda: np.array([1.0, 0, 0, 0]))  # A_i, rad
+    omega: np.ndarray = dc.field(default_factory=lambda: np.ones(NUM_JOINTS))  # ω_i, rad/s
+    plant_parameters: str = "thesis"  # the simulated WAM
+    nominal: NominalModelConfig = dc.field(default_factory=NominalModelConfig)
+    joint_damping: np.ndarray | None = None  # N·m·s/rad, simulated plant only
+    joint_friction: np.ndarray | None = None  # Coulomb, N·m, simulated plant only
+    control_period: float = 0.0  # s; 0 = continuous-time law, 0.002 = 500 Hz with a ZOH
+    use_inverse_dynamics: bool = True  # plant nominal: τ from Drake's InverseDynamics (C++)
+    logging_period: float = 1e-3  # s; 0 = every integrator step
+    log_diagnostics: bool = True  # log S and τ - G too (state, reference, τ always)
+
+    def validate(self) -> None:
+        require_choice("plant_parameters", self.plant_parameters, PARAMETER_SET_NAMES)
+        self.nominal.validate()
+        for key in ("offsets", "amplitudes", "omega"):
+            as_finite_vector(key, getattr(self, key), NUM_JOINTS)
+        require_positive("omega (rad/s)", self.omega, allow_zero=True)
+        if self.control_period < 0 or not np.isfinite(self.control_period):
+            raise ValueError(f"control_period must be 0 (continuous) or > 0 s, got {self.control_period}")
+        require_positive("logging_period (s)", self.logging_period, allow_zero=True)
+
+
+@dc.dataclass
+class WamTrackingHandles:
+    plant: object
+    controller: object
+    nominal: object
+    loggers: dict
+
+
+def make_wam_tracking_diagram(config: WamTrackingDiagramConfig) -> tuple[Diagram, WamTrackingHandles]:
+    """Compose the closed loop; set the initial state with :func:`set_initial_state`."""
+    config.validate()
+    n = NUM_JOINTS
+    builder = DiagramBuilder()
+    params = get_parameters(config.plant_parameters)
+    plant, _ = add_wam_plant(
+        builder, params, 0.0, joint_damping=config.joint_damping, joint_friction=config.joint_friction
+    )
+    nominal = make_nominal_model(config.nominal)
+    controller = builder.AddNamedSystem("controller", config.controller.make(nominal, n))
+    reference = builder.AddNamedSystem(
+        "reference", make_sinusoid_reference(config.offsets, config.amplitudes, config.omega)
+    )
+    state = plant.get_state_output_port()
+    builder.Connect(state, controller.GetInputPort("estimated_state"))
+    builder.Connect(reference.GetOutputPort("desired_state"), controller.GetInputPort("desired_state"))
+
+    tau: OutputPort
+    effort: OutputPort
+    if config.use_inverse_dynamics and isinstance(nominal, PlantNominalModel):
+        inv = builder.AddNamedSystem("inverse_dynamics", InverseDynamics(nominal.plant))
+        builder.Connect(state, inv.get_input_port_estimated_state())
+        builder.Connect(controller.GetOutputPort("desired_acceleration"), inv.get_input_port_desired_acceleration())
+        tau = inv.get_output_port_generalized_force()
+        effort = None
+        if config.log_diagnostics:
+            # τ - G with G = InverseDynamics' gravity compensation (it outputs -τ_g = G), all C++.
+            grav = builder.AddNamedSystem(
+                "gravity",
+                InverseDynamics(nominal.plant, InverseDynamics.InverseDynamicsMode.kGravityCompensation),
+            )
+            builder.Connect(state, grav.get_input_port_estimated_state())
+            neg = builder.AddNamedSystem("negate_gravity", Gain(-1.0, n))
+            sub = builder.AddNamedSystem("effort_without_gravity", Adder(2, n))
+            builder.Connect(grav.get_output_port_generalized_force(), neg.get_input_port())
+            builder.Connect(tau, sub.get_input_port(0))
+            builder.Connect(neg.get_output_port(), sub.get_input_port(1))
+            effort = sub.get_output_port()
+    else:
+        tau = controller.GetOutputPort("actuation")
+        effort = controller.GetOutputPort("effort_without_gravity")
+    surface = controller.GetOutputPort("sliding_surface")
+
+    if config.control_period > 0.0:
+        def hold(name: str, port: OutputPort) -> OutputPort:
+            zoh = builder.AddNamedSystem(name, ZeroOrderHold(config.control_period, n))
+            builder.Connect(port, zoh.get_input_port())
+            return zoh.get_output_port()
+
+        tau = hold("zero_order_hold", tau)
+        if config.log_diagnostics:
+            effort = hold("hold_effort_without_gravity", effort)
+            surface = hold("hold_sliding_surface", surface)
+
+    limits = np.asarray(params.torque_limits, dtype=float)
+    sat = builder.AddNamedSystem("torque_limits", Saturation(-limits, limits))
+    builder.Connect(tau, sat.get_input_port())
+    builder.Connect(sat.get_output_port(), plant.get_actuation_input_port())
+
+    period = config.logging_period
+    loggers = {
+        "state": LogVectorOutput(state, builder, period),
+        "reference": LogVectorOutput(reference.GetOutputPort("desired_state"), builder, period),
+        "actuation": LogVectorOutput(sat.get_output_port(), builder, period),
+    }
+    if config.log_diagnostics:
+        loggers["effort_without_gravity"] = LogVectorOutput(effort, builder, period)
+        loggers["sliding_surface"] = LogVectorOutput(surface, builder, period)
+    for name, logger in loggers.items():
+        logger.set_name(f"log_{name}")
+    diagram = builder.Build()
+    diagram.set_name("wam_tracking")
+    return diagram, WamTrackingHandles(plant, controller, nominal, loggers)
+
+
+def set_initial_state(diagram: Diagram, handles: WamTrackingHandles, context, q0, qd0=None) -> None:
+    """Put the plant at ``q0`` (rad), ``q̇0`` (rad/s, default rest) in the root ``context``."""
+    plant_context = handles.plant.GetMyMutableContextFromRoot(context)
+    handles.plant.SetPositions(plant_context, as_finite_vector("q0", q0, NUM_JOINTS))
+    qd0 = np.zeros(NUM_JOINTS) if qd0 is None else as_finite_vector("qd0", qd0, NUM_JOINTS)
+    handles.plant.SetVelocities(plant_context, qd0)
+
+
+def read_logs(handles: WamTrackingHandles, context) -> dict[str, np.ndarray]:
+    """The logged signals: ``t`` (N,) and each logger's data (n, N), from the root ``context``."""
+    out: dict[str, np.ndarray] = {}
+    for name, logger in handles.loggers.items():
+        log = logger.FindLog(context)
+        if "t" not in out:
+            out["t"] = log.sample_times().copy()
+        out[name] = log.data().copy()
+    return out

@@ -1,0 +1,161 @@
+"""WAM tracking control laws (thesis 4.4.2 and 5.5) as plain numpy functions.
+
+Every law is written in computed-torque form ``τ = M(q) v + C(q, q̇) + G(q)``: the function returns
+the commanded acceleration ``v`` (and the sliding variable the law drives to zero); the torque is
+:func:`computed_torque` with the nominal model's terms (or Drake's ``InverseDynamics`` system).
+Vectors hold one entry per joint; gains are the diagonals of the thesis's diagonal matrices.
+
+Errors follow the thesis: ``e = q - q_d``, ``ė = q̇ - q̇_d``.
+
+The functions do not validate (they run inside the simulation loop); the controller systems
+check their gains once with :func:`check_gains`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from drake_smc.sliding import (
+    boundary_layer,
+    check_terminal_exponents,
+    linear_surface,
+    nftsm_surface_matrix,
+    sgn,
+    sig,
+)
+from drake_smc.validation import as_finite_vector, require_choice, require_positive
+
+SWITCHING_MODES = ("per_joint", "vector", "sign")
+
+
+def computed_torque(mass_matrix: np.ndarray, bias: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """``τ = M v + (C + G)``: the common structure of (4.4.11), (4.4.18) and (5.5.3)."""
+    return mass_matrix @ v + bias
+
+
+def backstepping_acceleration(
+    e: np.ndarray, e_dot: np.ndarray, qdd_d: np.ndarray, k1: np.ndarray, k2: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Backstepping (4.4.5), (4.4.9), written out in (4.4.11).
+
+    ``v = q̈_d - (K1 + K2) ė - (I + K1 K2) e``. Returns ``(v, e2)`` with ``e2 = z - z_d = ė + K1 e``,
+    the second backstepping error (reported as this law's "sliding surface").
+    """
+    v = qdd_d - (k1 + k2) * e_dot - (1.0 + k1 * k2) * e
+    return v, e_dot + k1 * e
+
+
+def switching_term(s: np.ndarray, eps: float, mode: str = "per_joint") -> np.ndarray:
+    """The reaching-law direction.
+
+    ``per_joint``: ``s_i / (|s_i| + ε)``, the boundary layer of 4.4.2 (after 4.4.18) and 5.4.1;
+    ``vector``: ``S / (‖S‖ + ε)``, the unit vector ``S/‖S‖`` of (5.5.3) smoothed the same way;
+    ``sign``: ``sgn(s_i)`` of (4.4.16), the discontinuous law (ε unused), for comparison.
+    """
+    if mode == "per_joint":
+        return boundary_layer(s, eps)
+    if mode == "vector":
+        return s / (float(np.sqrt(s @ s)) + eps)
+    return sgn(s)
+
+
+def boundary_layer_smc_acceleration(
+    e: np.ndarray,
+    e_dot: np.ndarray,
+    qdd_d: np.ndarray,
+    lam: np.ndarray,
+    k: np.ndarray,
+    eps: float,
+    switching: str = "per_joint",
+) -> tuple[np.ndarray, np.ndarray]:
+    """Sliding-mode control (4.4.13), (4.4.18) with the boundary layer ``s_i/(|s_i| + ε)``.
+
+    ``S = ė + λ e``; ``v = q̈_d - λ ė - K sw(S)``, ``sw`` from :func:`switching_term` (``K sgn(S)``
+    of (4.4.18) with ``switching="sign"``). Returns ``(v, S)``.
+    """
+    s = linear_surface(e, e_dot, lam)
+    return qdd_d - lam * e_dot - k * switching_term(s, eps, switching), s
+
+
+def nftsmc_acceleration(
+    e: np.ndarray,
+    e_dot: np.ndarray,
+    qdd_d: np.ndarray,
+    a: np.ndarray,
+    b: np.ndarray,
+    k: np.ndarray,
+    p: int,
+    q: int,
+    *,
+    rho: float = 0.0,
+    gamma: float = 0.0,
+    eps: float = 0.01,
+    switching: str = "per_joint",
+) -> tuple[np.ndarray, np.ndarray]:
+    """Nonsingular fast terminal SMC: surface (5.5.2), control law (5.5.3).
+
+    ``S = e + A sig^{p/q}(e) + B sig^{p/q}(ė)`` and
+    ``v = q̈_d - B⁻¹ (q/p I + A Λ2) sig^{2-p/q}(ė) - (K + ργ I) sw(S)`` with
+    ``Λ2 = diag(|e_i|^{p/q - 1})`` and ``sw`` the boundary layer of :func:`switching_term` (the
+    thesis's ``S/‖S‖``, smoothed by ε for the simulations of 5.6). ``a``, ``b``, ``k`` are the
+    diagonals of A, B = diag(1/β_i), K. Returns ``(v, S)``.
+    """
+    r = p / q
+    s = nftsm_surface_matrix(e, e_dot, a, b, p, q)
+    lam2 = np.abs(e) ** (r - 1.0)
+    # (q/p + α|e|^{r-1}) sig^{2-r}(ė) / (1/β): the equivalent control that cancels Ṡ's drift.
+    equivalent = (q / p + a * lam2) * sig(e_dot, 2.0 - r) / b
+    return qdd_d - equivalent - (k + rho * gamma) * switching_term(s, eps, switching), s
+
+
+def ntsmc_acceleration(
+    e: np.ndarray,
+    e_dot: np.ndarray,
+    qdd_d: np.ndarray,
+    b: np.ndarray,
+    k: np.ndarray,
+    p: int,
+    q: int,
+    *,
+    rho: float = 0.0,
+    gamma: float = 0.0,
+    eps: float = 0.01,
+    switching: str = "per_joint",
+) -> tuple[np.ndarray, np.ndarray]:
+    """Nonsingular terminal SMC per joint, the baseline of ch. 5: surface (5.2.7)
+    ``s = e + B sig^{p/q}(ė)`` (B = 1/β) and ``v = q̈_d - (q/p) B⁻¹ sig^{2-p/q}(ė) - (K + ργ) sw(s)``,
+    i.e. (5.5.3) with A = 0 (the law of 5.4.1 with α = 0). Returns ``(v, s)``.
+    """
+    r = p / q
+    s = e + b * sig(e_dot, r)
+    equivalent = (q / p) * sig(e_dot, 2.0 - r) / b
+    return qdd_d - equivalent - (k + rho * gamma) * switching_term(s, eps, switching), s
+
+
+def nftsm_alpha(error_bound: np.ndarray | float, p: int, q: int) -> np.ndarray:
+    """The α rule of 5.5 (from (5.3.4)): ``α_i = 1 / (max|e_i|)^{p/q - 1}``.
+
+    ``error_bound`` is the a-priori bound on |e_i| (the thesis's ``max |e_i|``, the ρ of 5.3.4).
+    """
+    bound = np.asarray(error_bound, dtype=float)
+    require_positive("error_bound", bound)
+    return 1.0 / bound ** (p / q - 1.0)
+
+
+def check_gains(name: str, value, size: int, *, allow_zero: bool = False) -> np.ndarray:
+    """A diagonal gain as a length-``size`` vector (a scalar is broadcast), checked positive."""
+    arr = np.asarray(value, dtype=float)
+    if arr.ndim == 0:
+        arr = np.full(size, float(arr))
+    arr = as_finite_vector(name, arr, size)
+    require_positive(name, arr, allow_zero=allow_zero)
+    return arr
+
+
+def check_terminal_gains(p: int, q: int, eps: float, rho: float, gamma: float, switching: str) -> None:
+    """p, q positive odd with 1 < p/q < 2; ε > 0; ρ, γ ≥ 0; a known switching mode."""
+    check_terminal_exponents(p, q)
+    require_positive("eps", eps)
+    require_positive("rho", rho, allow_zero=True)
+    require_positive("gamma", gamma, allow_zero=True)
+    require_choice("switching", switching, SWITCHING_MODES)
