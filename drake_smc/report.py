@@ -127,12 +127,10 @@ def _scenario_section(out: Path, sf: ScenarioFile, outcomes, status) -> list[str
         table = sweep_table(sf, outcomes)
         if table is not None:
             lines += [table.to_markdown(), ""]
-    first = _read_record(run_dir_for(out, sf, sf.points[0]))
-    records = [first] if sf.sweep is not None else [first]
-    for rec in records:
-        if rec is None:
-            continue
-        run_dir = run_dir_for(out, sf, sf.points[0])
+    # A sweep's figures come from its first point; the other points' folders hold theirs.
+    run_dir = run_dir_for(out, sf, sf.points[0])
+    rec = _read_record(run_dir)
+    if rec is not None:
         for t in rec.get("tables", []):
             lines += [_table_from_json(t).to_markdown(), ""]
         if sf.sweep is not None and rec.get("figures"):
