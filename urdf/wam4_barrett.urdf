@@ -7,6 +7,7 @@
   <material name="grey"><color rgba="0.6 0.6 0.6 1"/></material>
   <material name="silver"><color rgba="0.85 0.85 0.85 1"/></material>
   <material name="dark"><color rgba="0.25 0.25 0.25 1"/></material>
+  <link name="world"/>
   <link name="base">
     <visual>
       <origin xyz="0 0 -0.223" rpy="0 0 0"/>
@@ -24,7 +25,7 @@
     <child link="link1"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-2.6" upper="2.6" effort="25.0"/>
+    <limit lower="-2.6" upper="2.6" effort="25.0" velocity="10.0"/>
   </joint>
   <link name="link1">
     <inertial>
@@ -44,7 +45,7 @@
     <child link="link2"/>
     <origin xyz="0 0 0" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-2.0" upper="2.0" effort="20.0"/>
+    <limit lower="-2.0" upper="2.0" effort="20.0" velocity="10.0"/>
   </joint>
   <link name="link2">
     <inertial>
@@ -64,7 +65,7 @@
     <child link="link3"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-2.8" upper="2.8" effort="15.0"/>
+    <limit lower="-2.8" upper="2.8" effort="15.0" velocity="10.0"/>
   </joint>
   <link name="link3">
     <inertial>
@@ -94,7 +95,7 @@
     <child link="link4"/>
     <origin xyz="0.045 0 0.55" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.9" upper="3.1" effort="15.0"/>
+    <limit lower="-0.9" upper="3.1" effort="15.0" velocity="10.0"/>
   </joint>
   <link name="link4">
     <inertial>

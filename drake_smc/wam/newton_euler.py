@@ -40,6 +40,20 @@ import numpy as np
 from drake_smc.wam.parameters import NUM_JOINTS, WamParameters, as_parameters, joint_vector
 
 _ZERO4 = (0.0, 0.0, 0.0, 0.0)
+_isfinite = math.isfinite
+
+
+def _joint_list(name: str, value) -> list[float]:
+    """A validated joint vector as a list of 4 floats (fast path for arrays and sequences)."""
+    try:
+        vals = value.tolist() if isinstance(value, np.ndarray) else list(value)
+        if len(vals) == NUM_JOINTS:
+            vals = [float(x) for x in vals]
+            if all(map(_isfinite, vals)):
+                return vals
+    except (TypeError, ValueError):
+        pass
+    return joint_vector(name, value).tolist()  # raises the standard ValueError
 
 
 class NewtonEulerWam:
@@ -76,31 +90,27 @@ class NewtonEulerWam:
     # -- public API (validated) -----------------------------------------------------------
     def inverse_dynamics(self, q, qd, qdd) -> np.ndarray:
         """Joint torques τ (N·m) for positions q (rad), velocities q̇ (rad/s), accelerations q̈."""
-        q = joint_vector("q", q)
-        qd = joint_vector("qd", qd)
-        qdd = joint_vector("qdd", qdd)
-        return np.array(self._rnea(q.tolist(), qd.tolist(), qdd.tolist(), self._g))
+        q = _joint_list("q", q)
+        qd = _joint_list("qd", qd)
+        qdd = _joint_list("qdd", qdd)
+        return np.array(self._rnea(q, qd, qdd, self._g))
 
     def gravity(self, q) -> np.ndarray:
         """G(q) of (4.4.1), N·m (note Drake's CalcGravityGeneralizedForces is −G)."""
-        q = joint_vector("q", q)
-        return np.array(self._rnea(q.tolist(), _ZERO4, _ZERO4, self._g))
+        return np.array(self._rnea(_joint_list("q", q), _ZERO4, _ZERO4, self._g))
 
     def coriolis(self, q, qd) -> np.ndarray:
         """The Coriolis/centrifugal vector C(q, q̇) of (4.4.1), N·m (= Drake's CalcBiasTerm)."""
-        q = joint_vector("q", q)
-        qd = joint_vector("qd", qd)
-        return np.array(self._rnea(q.tolist(), qd.tolist(), _ZERO4, 0.0))
+        return np.array(self._rnea(_joint_list("q", q), _joint_list("qd", qd), _ZERO4, 0.0))
 
     def mass_matrix(self, q) -> np.ndarray:
         """M(q) of (4.4.1), kg·m², symmetric positive definite."""
-        q = joint_vector("q", q)
-        return self._mass_matrix_unchecked(q.tolist())
+        return self._mass_matrix_unchecked(_joint_list("q", q))
 
     def dynamics(self, q, qd) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(M, C, G) at once."""
-        q = joint_vector("q", q).tolist()
-        qd = joint_vector("qd", qd).tolist()
+        q = _joint_list("q", q)
+        qd = _joint_list("qd", qd)
         return (
             self._mass_matrix_unchecked(q),
             np.array(self._rnea(q, qd, _ZERO4, 0.0)),
@@ -109,16 +119,16 @@ class NewtonEulerWam:
 
     def forward_dynamics(self, q, qd, tau) -> np.ndarray:
         """q̈ = M⁻¹ (τ − C − G), i.e. f(x, z) + g(x) u of (4.4.2)."""
-        q = joint_vector("q", q).tolist()
-        qd = joint_vector("qd", qd).tolist()
+        q = _joint_list("q", q)
+        qd = _joint_list("qd", qd)
         tau = joint_vector("tau", tau)
         h = np.array(self._rnea(q, qd, _ZERO4, self._g))  # C + G
         return np.linalg.solve(self._mass_matrix_unchecked(q), tau - h)
 
     def state_space(self, q, qd) -> tuple[np.ndarray, np.ndarray]:
         """``f(x, z) = −M⁻¹(C + G)`` and ``g(x) = M⁻¹`` of (4.4.2)."""
-        q = joint_vector("q", q).tolist()
-        qd = joint_vector("qd", qd).tolist()
+        q = _joint_list("q", q)
+        qd = _joint_list("qd", qd)
         Minv = np.linalg.inv(self._mass_matrix_unchecked(q))
         h = np.array(self._rnea(q, qd, _ZERO4, self._g))
         return -Minv @ h, Minv
@@ -127,14 +137,16 @@ class NewtonEulerWam:
     def _inverse_dynamics_unchecked(self, q, qd, qdd) -> list[float]:
         return self._rnea(q, qd, qdd, self._g)
 
-    def _mass_matrix_unchecked(self, q) -> np.ndarray:
+    def _mass_matrix_unchecked(self, q, symmetrize: bool = True) -> np.ndarray:
+        """Column j = τ(q, 0, e_j) without gravity. Symmetric in exact arithmetic; by default
+        the ~1e-17 round-off asymmetry is averaged out."""
         M = np.empty((NUM_JOINTS, NUM_JOINTS))
         e = [0.0] * NUM_JOINTS
         for j in range(NUM_JOINTS):
             e[j] = 1.0
             M[:, j] = self._rnea(q, _ZERO4, e, 0.0)
             e[j] = 0.0
-        return 0.5 * (M + M.T)  # exact in theory; removes round-off asymmetry
+        return 0.5 * (M + M.T) if symmetrize else M
 
     def _rnea(self, q, qd, qdd, g: float) -> list[float]:
         """Algorithm 1. Returns [b_i · τ_i for i = 1..4]."""

@@ -139,9 +139,7 @@ class WamParameters:
         require_positive("WamParameters.torque_limits", self.torque_limits)
         require_positive("WamParameters.gravity", self.gravity, allow_zero=True)
         if np.any(self.position_lower >= self.position_upper):
-            raise ValueError(
-                "WamParameters: position_lower must be < position_upper for every joint"
-            )
+            raise ValueError("WamParameters: position_lower must be < position_upper for every joint")
         for i, inertia in enumerate(self.inertia):
             if not np.allclose(inertia, inertia.T, rtol=0.0, atol=1e-12):
                 raise ValueError(f"WamParameters.inertia[{i}] must be symmetric")
@@ -219,8 +217,7 @@ def as_parameters(params: WamParameters | str) -> WamParameters:
         return params
     if not isinstance(params, str):
         raise ValueError(
-            f"WAM parameters: expected a WamParameters or one of {PARAMETER_SET_NAMES}, "
-            f"got {type(params).__name__}"
+            f"WAM parameters: expected a WamParameters or one of {PARAMETER_SET_NAMES}, got {type(params).__name__}"
         )
     return get_parameters(params)
 

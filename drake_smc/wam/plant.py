@@ -51,9 +51,7 @@ def _apply_damping(plant: MultibodyPlant, instance, joint_damping) -> None:
         plant.GetJointByName(name, instance).set_default_damping(float(value))
 
 
-def coulomb_friction_torque(
-    v: np.ndarray, friction: np.ndarray, velocity_scale: float
-) -> np.ndarray:
+def coulomb_friction_torque(v: np.ndarray, friction: np.ndarray, velocity_scale: float) -> np.ndarray:
     """Smooth Coulomb joint friction ``-F_c tanh(q̇ / v_s)`` (N·m)."""
     return -friction * np.tanh(v / velocity_scale)
 
@@ -100,9 +98,7 @@ def add_wam_plant(
     if joint_friction is not None:
         friction = builder.AddNamedSystem("joint_friction", JointCoulombFriction(joint_friction))
         builder.Connect(plant.get_state_output_port(instance), friction.get_input_port(0))
-        builder.Connect(
-            friction.get_output_port(0), plant.get_applied_generalized_force_input_port()
-        )
+        builder.Connect(friction.get_output_port(0), plant.get_applied_generalized_force_input_port())
     return plant, scene_graph
 
 

@@ -33,6 +33,10 @@ LINK_NAMES = tuple(f"link{i}" for i in range(1, NUM_JOINTS + 1))
 JOINT_NAMES = tuple(f"joint{i}" for i in range(1, NUM_JOINTS + 1))
 ACTUATOR_NAMES = tuple(f"motor{i}" for i in range(1, NUM_JOINTS + 1))
 DH_FRAME_NAMES = tuple(f"dh_frame{i}" for i in range(1, NUM_JOINTS + 1))
+# <limit velocity> (rad/s): urdfdom (ROS, Pinocchio) rejects a revolute joint without it. NOT a
+# Barrett specification (none is published for the joints); a generous bound, 3x the fastest
+# thesis reference (A ω ≤ 1.2 rad/s) and more. A continuous Drake plant does not enforce it.
+URDF_VELOCITY_LIMIT = 10.0
 # Length of the 4-DOF forearm along z_4 to the tool plate (Barrett d_5 of the 7-DOF arm), m;
 # used for drawing and for the "tool" frame only.
 FOREARM_LENGTH = 0.3
@@ -107,6 +111,9 @@ def make_wam_urdf(params: WamParameters | str = "thesis") -> str:
 
     # Base (D-H frame 0, z up), welded to the world. Mass is irrelevant (welded) but Drake
     # wants none; draw the tower below the shoulder.
+    # An explicit "world" link keeps the file valid for other URDF tools (urdfdom, Pinocchio);
+    # Drake maps a link named "world" to its world body.
+    out.append('  <link name="world"/>\n')
     out.append(f'  <link name="{BASE_LINK}">\n')
     out.append(_segment_visual([0, 0, -0.346], [0, 0, -0.1], 0.1, "dark"))
     out.append("  </link>\n")
@@ -132,7 +139,7 @@ def make_wam_urdf(params: WamParameters | str = "thesis") -> str:
         out.append('    <axis xyz="0 0 1"/>\n')
         out.append(
             f'    <limit lower="{_num(p.position_lower[i])}" upper="{_num(p.position_upper[i])}" '
-            f'effort="{_num(p.torque_limits[i])}"/>\n'
+            f'effort="{_num(p.torque_limits[i])}" velocity="{_num(URDF_VELOCITY_LIMIT)}"/>\n'
         )
         out.append("  </joint>\n")
 
@@ -154,25 +161,21 @@ def make_wam_urdf(params: WamParameters | str = "thesis") -> str:
         out.append("  </link>\n")
         # The D-H frame i, fixed to link i (Drake's URDF <frame> extension).
         out.append(
-            f'  <frame name="{DH_FRAME_NAMES[i]}" link="{link}" xyz="{_vec(t)}" '
-            f'rpy="{_num(p.dh[i, 1])} 0 0"/>\n'
+            f'  <frame name="{DH_FRAME_NAMES[i]}" link="{link}" xyz="{_vec(t)}" rpy="{_num(p.dh[i, 1])} 0 0"/>\n'
         )
 
     # Tool plate: on z_4 at the forearm's end.
     t, R, alpha = _dh_constant(p, NUM_JOINTS - 1)
     tool = t + R @ np.array([0.0, 0.0, FOREARM_LENGTH])
     out.append(
-        f'  <frame name="tool" link="{LINK_NAMES[-1]}" xyz="{_vec(np.round(tool, 12))}" '
-        f'rpy="{_num(alpha)} 0 0"/>\n'
+        f'  <frame name="tool" link="{LINK_NAMES[-1]}" xyz="{_vec(np.round(tool, 12))}" rpy="{_num(alpha)} 0 0"/>\n'
     )
 
     for i in range(NUM_JOINTS):
         out.append(f'  <transmission name="{JOINT_NAMES[i]}_transmission">\n')
         out.append("    <type>transmission_interface/SimpleTransmission</type>\n")
         out.append(f'    <joint name="{JOINT_NAMES[i]}">\n')
-        out.append(
-            "      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>\n"
-        )
+        out.append("      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>\n")
         out.append("    </joint>\n")
         out.append(f'    <actuator name="{ACTUATOR_NAMES[i]}">\n')
         out.append("      <mechanicalReduction>1</mechanicalReduction>\n")

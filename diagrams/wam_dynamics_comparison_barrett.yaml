@@ -1,0 +1,13 @@
+description: "WAM model check: MultibodyPlant (URDF) vs thesis Newton-Euler (Algorithm 1), Barrett btclient WAM4.conf parameters"
+chapter: 4
+duration: 1.0              # unused (no simulation), required by the scenario format
+logging_period: 0.001
+random_seed: 0
+simulator:
+  integration_scheme: runge_kutta3
+  accuracy: 1.0e-6
+  max_step_size: 0.001
+experiment: !DynamicsComparison
+  params: barrett_wam4
+  samples: 200
+  seed: 0
