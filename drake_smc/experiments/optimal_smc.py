@@ -1,9 +1,9 @@
 """Chapter 6 experiments: optimal SMC Examples 1-2 (§6.6, Tables 6.1-6.3, Figs 6.1-6.4) and the
 micro-robot tracking case study (§6.7, Table 6.5)."""
 
-from __future__ import annotations
 
 import dataclasses as dc
+import itertools
 import math
 
 import numpy as np
@@ -24,11 +24,23 @@ from drake_smc.optimal.examples_systems import (
     example1_drift,
     example2_drift,
 )
-from drake_smc.simulation import simulate
+from drake_smc.optimal.tracking import (
+    TrackingDesign,
+    TrackingModelParameters,
+    initialize_tracking_context,
+    make_tracking_diagram,
+)
+from drake_smc.simulation import SimulationDiverged, simulate
 from drake_smc.validation import as_finite_vector, require_choice, require_positive
 
-CONTROLLERS = ("smc", "optimal_smc", "hjb")
-CONTROLLER_LABELS = {"smc": "SMC", "optimal_smc": "Optimal SMC", "hjb": "HJB"}
+# "hjb": the positive-definite HJB solution; "hjb_as_printed": (6.6.23) literally (wrong root for
+# x < 0, see drake_smc.optimal.comparison). Both are Example 1 only.
+CONTROLLERS = ("smc", "optimal_smc", "hjb", "hjb_as_printed")
+CONTROLLER_LABELS = {
+    "smc": "SMC", "optimal_smc": "Optimal SMC", "hjb": "HJB", "hjb_as_printed": "HJB (6.6.23 as printed)",
+}
+_HJB = ("hjb", "hjb_as_printed")
+DIVERGENCE_BOUND = 1e3  # any |state| (x, φ, w, J) beyond this ends a run as diverged
 
 
 @dc.dataclass
@@ -91,7 +103,7 @@ def _controller(example: int, name: str, design: ExampleDesign):
         return BoundaryLayerSlidingModeController(
             lam=design.smc_lambda, k=design.smc_k, epsilon=design.smc_epsilon, f=drift
         )
-    return HjbOptimalController()
+    return HjbOptimalController(as_printed=(name == "hjb_as_printed"))
 
 
 def make_example_diagram(
@@ -107,8 +119,8 @@ def make_example_diagram(
     ``handles["loggers"]``.
     """
     require_choice("controller", controller, CONTROLLERS)
-    if controller == "hjb" and example != 1:
-        raise ValueError("controller 'hjb' (6.6.23) exists for example 1 only")
+    if controller in _HJB and example != 1:
+        raise ValueError(f"controller {controller!r} (6.6.23) exists for example 1 only")
     n = 1 if example == 1 else 2
     drift = example1_drift if example == 1 else example2_drift
     builder = DiagramBuilder()
@@ -193,7 +205,7 @@ class OptimalSmcExample:
     """
 
     example: int = 1
-    # empty: every design of the example (1: smc, optimal_smc, hjb; 2: smc, optimal_smc)
+    # empty: every design of the example (1: smc, optimal_smc, hjb, hjb_as_printed; 2: smc, optimal_smc)
     controllers: list[str] = dc.field(default_factory=list)
     # empty: the five cases of the thesis's table for this example
     disturbances: list[Disturbance] = dc.field(default_factory=list)
@@ -220,8 +232,9 @@ class OptimalSmcExample:
             raise ValueError(f"experiment.example must be 1 or 2, got {self.example}")
         for c in self.controllers:
             require_choice("experiment.controllers", c, CONTROLLERS)
-        if "hjb" in self.controllers and self.example != 1:
-            raise ValueError("experiment.controllers: 'hjb' (6.6.23) exists for example 1 only")
+        for c in self.controllers:
+            if c in _HJB and self.example != 1:
+                raise ValueError(f"experiment.controllers: {c!r} (6.6.23) exists for example 1 only")
         n = 1 if self.example == 1 else 2
         if self.x0:
             as_finite_vector("experiment.x0", self.x0, n)
@@ -252,19 +265,27 @@ class OptimalSmcExample:
                 period = settings.logging_period if i == self.figure_case else None
                 diagram, handles = make_example_diagram(self.example, ctrl_name, cases[i], design, period)
                 ctx = initialize_example_context(diagram, handles, design.x0)
-                out = simulate(diagram, settings.duration, settings.simulator, context=ctx)
-                cost = handles["cost"]
-                J[(i, ctrl_name)] = cost.GetOutputPort("cost").Eval(cost.GetMyContextFromRoot(ctx)).copy()
-                x_final = handles["plant"].get_output_port().Eval(handles["plant"].GetMyContextFromRoot(ctx))
                 key = f"case{i}_{ctrl_name}"
+                cost = handles["cost"]
+                try:
+                    out = simulate(diagram, settings.duration, settings.simulator, context=ctx,
+                                   state_bound=DIVERGENCE_BOUND)
+                    J[(i, ctrl_name)] = cost.GetOutputPort("cost").Eval(cost.GetMyContextFromRoot(ctx)).copy()
+                    metrics[f"wall_time_s_{key}"] = out.wall_time
+                    metrics[f"diverged_at_s_{key}"] = None
+                except SimulationDiverged as err:
+                    # the as-printed HJB law (6.6.23) escapes for x < 0: report when, and J = inf
+                    J[(i, ctrl_name)] = np.array([math.inf, math.inf])
+                    metrics[f"diverged_at_s_{key}"] = float(err.time)
+                x_final = handles["plant"].get_output_port().Eval(handles["plant"].GetMyContextFromRoot(ctx))
                 metrics[f"J1_{key}"] = float(J[(i, ctrl_name)][0])
                 metrics[f"J2_{key}"] = float(J[(i, ctrl_name)][1])
                 metrics[f"final_abs_x1_{key}"] = float(abs(x_final[0]))
-                metrics[f"wall_time_s_{key}"] = out.wall_time
                 thesis = _thesis_lookup(self.example, cases[i]) if compare else None
-                if thesis and ctrl_name in thesis:
-                    metrics[f"thesis_J1_{key}"], metrics[f"thesis_J2_{key}"] = thesis[ctrl_name]
-                if ctrl_name == "hjb" and cases[i].a == 0.0 and cases[i].b == 0.0:
+                tkey = "hjb" if ctrl_name in _HJB else ctrl_name  # the thesis's one "HJB" column
+                if thesis and tkey in thesis:
+                    metrics[f"thesis_J1_{key}"], metrics[f"thesis_J2_{key}"] = thesis[tkey]
+                if ctrl_name == "hjb" and cases[i].a == 0.0 and cases[i].b == 0.0 and design.x0[0] != 0:
                     # (6.6.22): J over [0, T] + J*(x(T)) = J*(x(0)) when ζ = 0
                     jstar0 = hjb_value_example1(design.x0[0])
                     tail = hjb_value_example1(float(x_final[0]))
@@ -282,8 +303,10 @@ class OptimalSmcExample:
                 vals = [J[(i, ctrl_name)][idx] for i in run_cases]
                 metrics[f"{k}_average_{ctrl_name}"] = float(np.mean(vals))
                 if compare and len(run_cases) == len(THESIS_J[self.example]) and not self.disturbances:
-                    metrics[f"thesis_{k}_average_{ctrl_name}"] = THESIS_AVERAGE[self.example][ctrl_name][idx]
-        figures = _example_figures(self.example, logs, controllers, cases[self.figure_case])
+                    tkey = "hjb" if ctrl_name in _HJB else ctrl_name
+                    metrics[f"thesis_{k}_average_{ctrl_name}"] = THESIS_AVERAGE[self.example][tkey][idx]
+        diverged = {c: metrics.get(f"diverged_at_s_case{self.figure_case}_{c}") for c in controllers}
+        figures = _example_figures(self.example, logs, controllers, cases[self.figure_case], diverged)
         return ExperimentResult(metrics=metrics, tables=tables, logs=logs, figures=figures, diagram=diagram)
 
 
@@ -292,13 +315,14 @@ def _ordering_metrics(metrics: dict, J: dict, run_cases: list[int], controllers:
     J_1 ascending HJB, optimal SMC, SMC; J_2 ascending SMC, optimal SMC, HJB."""
     j1_order = [c for c in ("hjb", "optimal_smc", "smc") if c in controllers]
     j2_order = [c for c in ("smc", "optimal_smc", "hjb") if c in controllers]
+    # (the as-printed HJB law is reported separately; the claim is about the optimal HJB control)
     if len(j1_order) < 2:
         return
     ok1 = all(
-        J[(i, a)][0] < J[(i, b)][0] for i in run_cases for a, b in zip(j1_order, j1_order[1:])
+        J[(i, a)][0] < J[(i, b)][0] for i in run_cases for a, b in itertools.pairwise(j1_order)
     )
     ok2 = all(
-        J[(i, a)][1] < J[(i, b)][1] for i in run_cases for a, b in zip(j2_order, j2_order[1:])
+        J[(i, a)][1] < J[(i, b)][1] for i in run_cases for a, b in itertools.pairwise(j2_order)
     )
     metrics["J1_ascending_order"] = " < ".join(j1_order)
     metrics["J1_order_holds_all_cases"] = bool(ok1)
@@ -309,6 +333,7 @@ def _ordering_metrics(metrics: dict, J: dict, run_cases: list[int], controllers:
 def _example_tables(example, cases, run_cases, controllers, J, compare, duration) -> list[Table]:
     def thesis_val(i, c, k):
         vals = _thesis_lookup(example, cases[i]) if compare else None
+        c = "hjb" if c in _HJB else c
         return vals[c][k] if vals and c in vals else float("nan")
 
     note = (
@@ -329,7 +354,8 @@ def _example_tables(example, cases, run_cases, controllers, J, compare, duration
                 rows.append(row)
             avg = ["Average"]
             for c in controllers:
-                t = THESIS_AVERAGE[1][c][k] if compare and len(run_cases) == 5 else float("nan")
+                tc = "hjb" if c in _HJB else c
+                t = THESIS_AVERAGE[1][tc][k] if compare and len(run_cases) == 5 else float("nan")
                 avg += [float(np.mean([J[(i, c)][k] for i in run_cases])), t]
             rows.append(avg)
             title = f"{sym_} (dimensionless cost) for the three controls, Example 1"
@@ -356,7 +382,9 @@ def _example_tables(example, cases, run_cases, controllers, J, compare, duration
                   rows=rows, notes=note)]
 
 
-def _example_figures(example: int, logs: dict, controllers: list[str], case: Disturbance) -> dict:
+def _example_figures(
+    example: int, logs: dict, controllers: list[str], case: Disturbance, diverged: dict
+) -> dict:
     from matplotlib.figure import Figure
 
     figs = {}
@@ -364,13 +392,23 @@ def _example_figures(example: int, logs: dict, controllers: list[str], case: Dis
     n = 1 if example == 1 else 2
     fig = Figure(figsize=(8, 3.2 * n))
     axes = [fig.add_subplot(n, 1, k + 1) for k in range(n)]
+    bounded = [0.0] * n
     for c in controllers:
         if f"state_{c}" not in logs:
             continue
         t = logs[f"t_{c}_state"]
+        label = CONTROLLER_LABELS[c]
+        if diverged.get(c) is not None:
+            label += f" (diverges, |x| > {DIVERGENCE_BOUND:g} at t = {diverged[c]:.2f} s)"
         for k in range(n):
-            axes[k].plot(t, logs[f"state_{c}"][k], label=CONTROLLER_LABELS[c])
-    labels = ["x"] if n == 1 else ["position x1 (rad)", "velocity x2 (rad/s)"]
+            axes[k].plot(t, logs[f"state_{c}"][k], label=label)
+            if diverged.get(c) is None and logs[f"state_{c}"][k].size:
+                bounded[k] = max(bounded[k], float(np.max(np.abs(logs[f"state_{c}"][k]))))
+    if any(v is not None for v in diverged.values()):
+        for ax, b in zip(axes, bounded):
+            if b > 0:
+                ax.set_ylim(-1.5 * b, 1.5 * b)  # keep the bounded responses readable
+    labels = ["state x"] if n == 1 else ["position x1 (rad)", "velocity x2 (rad/s)"]
     for ax, lab in zip(axes, labels):
         ax.set_ylabel(lab)
         ax.grid(True)
@@ -380,19 +418,37 @@ def _example_figures(example: int, logs: dict, controllers: list[str], case: Dis
     fig.tight_layout()
     figs[names[0]] = fig
 
-    fig = Figure(figsize=(8, 3.5))
-    ax = fig.add_subplot(1, 1, 1)
+    # full view, then a zoom on the steady part (t >= 1 s), as the thesis's zoomed panels
+    fig = Figure(figsize=(8, 6))
+    ax, zoom = fig.add_subplot(2, 1, 1), fig.add_subplot(2, 1, 2)
+    ubound, steady = 0.0, 0.0
     for c in controllers:
-        if f"control_{c}" in logs:
-            ax.plot(logs[f"t_{c}_control"], logs[f"control_{c}"][0], label=CONTROLLER_LABELS[c])
-    if "disturbance_" + controllers[0] in logs:
-        ax.plot(logs[f"t_{controllers[0]}_disturbance"], -logs[f"disturbance_{controllers[0]}"][0], "k:",
-                label="-ζ")
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("control input u" if example == 1 else "control input u (N·m per unit inertia)")
-    ax.set_title(f"Example {example}: control inputs, {case.label()}")
-    ax.grid(True)
+        if f"control_{c}" not in logs:
+            continue
+        t, u = logs[f"t_{c}_control"], logs[f"control_{c}"][0]
+        for a in (ax, zoom):
+            a.plot(t, u, label=CONTROLLER_LABELS[c])
+        if diverged.get(c) is None and u.size:
+            ubound = max(ubound, float(np.max(np.abs(u))))
+            late = t >= min(1.0, 0.5 * t[-1])
+            if np.any(late):
+                steady = max(steady, float(np.max(np.abs(u[late]))))
+    if any(v is not None for v in diverged.values()) and ubound > 0:
+        ax.set_ylim(-1.5 * ubound, 1.5 * ubound)
+    if steady > 0:
+        zoom.set_ylim(-1.5 * steady, 1.5 * steady)
+    first = controllers[0]
+    if f"disturbance_{first}" in logs:
+        for a in (ax, zoom):
+            a.plot(logs[f"t_{first}_disturbance"], -logs[f"disturbance_{first}"][0], "k:", label="-ζ")
+    ylabel = "control input u" if example == 1 else "control input u (rad/s²)"
+    for a in (ax, zoom):
+        a.set_ylabel(ylabel)
+        a.grid(True)
+    zoom.set_xlabel("time (s)")
+    zoom.set_title("zoom: after the transient")
     ax.legend()
+    ax.set_title(f"Example {example}: control inputs, {case.label()}")
     fig.tight_layout()
     figs[names[1]] = fig
 
@@ -414,4 +470,136 @@ def _example_figures(example: int, logs: dict, controllers: list[str], case: Dis
         ax1.set_title(f"Example {example}: optimal SMC critic, {case.label()}")
         fig.tight_layout()
         figs[f"example{example}_critic"] = fig
+    return figs
+
+
+# ---------------------------------------------------------------------------------------------
+# §6.7: tracking case study on the simplified micro-robot model
+# ---------------------------------------------------------------------------------------------
+@dc.dataclass
+class OptimalSmcTracking:
+    """§6.7.3: optimal SMC tracking of x_d = 0.01 sin(5.5t/2), z_d = 0.01 cos(5.5t/2) on the
+    simplified micro-robot model (6.7.7)-(6.7.9); the figures of Table 6.5."""
+
+    model: TrackingModelParameters = dc.field(default_factory=TrackingModelParameters)
+    design: TrackingDesign = dc.field(default_factory=TrackingDesign)
+    # window at the end of the run over which the "final" errors are taken, s
+    final_window: float = 1.0
+    gradient_limit_mT_per_m: float = 80.0  # the MRI bound quoted in §6.7.4 (checked, not imposed)
+
+    def validate(self) -> None:
+        self.model.validate()
+        self.design.validate()
+        require_positive("experiment.final_window", self.final_window)
+        require_positive("experiment.gradient_limit_mT_per_m", self.gradient_limit_mT_per_m)
+
+    def run(self, settings: RunSettings) -> ExperimentResult:
+        self.validate()
+        diagram, h = make_tracking_diagram(self.model, self.design, settings.logging_period)
+        ctx = initialize_tracking_context(diagram, h, self.design)
+        out = simulate(diagram, settings.duration, settings.simulator, context=ctx)
+        logs: dict[str, np.ndarray] = {}
+        for name, logger in h["loggers"].items():
+            log = logger.FindLog(ctx)
+            logs[name] = log.data().copy()
+            logs.setdefault("t", log.sample_times().copy())
+        t = logs["t"]
+        e = logs["state"] - logs["desired_state"]
+        window = t >= t[-1] - min(self.final_window, 0.5 * t[-1])
+        u_mT = logs["magnetic_gradient"] * 1e3
+        k = h["coefficients"]
+        J = [c.GetOutputPort("cost").Eval(c.GetMyContextFromRoot(ctx)) for c in h["costs"]]
+        metrics = {
+            "duration_s": settings.duration,
+            "wall_time_s": out.wall_time,
+            "realtime_factor": out.realtime_factor,
+            "final_abs_error_x_um": float(np.max(np.abs(e[0, window])) * 1e6),
+            "final_abs_error_z_um": float(np.max(np.abs(e[2, window])) * 1e6),
+            "initial_abs_error_x_um": float(abs(e[0, 0]) * 1e6),
+            "initial_abs_error_z_um": float(abs(e[2, 0]) * 1e6),
+            "max_abs_gradient_x_mT_per_m": float(np.max(np.abs(u_mT[0]))),
+            "max_abs_gradient_z_mT_per_m": float(np.max(np.abs(u_mT[1]))),
+            "gradient_within_limit": bool(np.max(np.abs(u_mT)) <= self.gradient_limit_mT_per_m),
+            "initial_abs_error_control_x_m_per_s2": float(abs(logs["error_control"][0, 0])),
+            "initial_abs_error_control_z_m_per_s2": float(abs(logs["error_control"][1, 0])),
+            "final_abs_error_control_x_m_per_s2": float(np.max(np.abs(logs["error_control"][0, window]))),
+            "final_abs_error_control_z_m_per_s2": float(np.max(np.abs(logs["error_control"][1, window]))),
+            "max_abs_sliding_surface_x": float(np.max(np.abs(logs["sliding_surface_x"]))),
+            "max_abs_sliding_surface_z": float(np.max(np.abs(logs["sliding_surface_z"]))),
+            "J_e1": float(J[0][0]),
+            "J_e2": float(J[1][0]),
+            "a1_per_s": k.a1, "a2_per_m": k.a2, "a4_m_per_s2_per_T_per_m": k.a4,
+            "b1_per_s": k.b1, "b2_per_m": k.b2, "b4_m_per_s2_per_T_per_m": k.b4,
+            "apparent_gravity_m_per_s2": k.apparent_gravity,
+            "thesis_max_abs_gradient_bound_mT_per_m": 80.0,
+        }
+        table = Table(
+            name="Table 6.5",
+            title="Details of the simulation study (optimal SMC tracking, simplified micro-robot model)",
+            columns=["Quantity", "x axis (S1)", "z axis (S2)", "Thesis"],
+            rows=[
+                ["initial abs. position error (µm)", metrics["initial_abs_error_x_um"],
+                 metrics["initial_abs_error_z_um"], "-"],
+                [f"max abs. position error, last {self.final_window:g} s (µm)", metrics["final_abs_error_x_um"],
+                 metrics["final_abs_error_z_um"], "converges (plots only)"],
+                ["max abs. gradient (mT/m)", metrics["max_abs_gradient_x_mT_per_m"],
+                 metrics["max_abs_gradient_z_mT_per_m"], "< 80"],
+                [f"max abs. ū_e, last {self.final_window:g} s (m/s²)",
+                 metrics["final_abs_error_control_x_m_per_s2"],
+                 metrics["final_abs_error_control_z_m_per_s2"], "→ 0"],
+                ["max abs. s (m/s)", metrics["max_abs_sliding_surface_x"], metrics["max_abs_sliding_surface_z"],
+                 "-"],
+                ["J_e over the run", metrics["J_e1"], metrics["J_e2"], "-"],
+            ],
+            notes="The thesis's Table 6.5 is a set of plots; the figures here reproduce them. "
+            "Model coefficients derived in docs/optimal_smc_tracking_model.md.",
+        )
+        figures = _tracking_figures(logs)
+        return ExperimentResult(metrics=metrics, tables=[table], logs=logs, figures=figures, diagram=diagram)
+
+
+def _tracking_figures(logs: dict) -> dict:
+    from matplotlib.figure import Figure
+
+    t = logs["t"]
+    x, xd = logs["state"], logs["desired_state"]
+    figs = {}
+
+    def single(name, title, ylabel, series):
+        fig = Figure(figsize=(8, 3.5))
+        ax = fig.add_subplot(1, 1, 1)
+        for y, label, style in series:
+            ax.plot(t if len(y) == len(t) else y[0], y if len(y) == len(t) else y[1], style, label=label)
+        ax.set_title(title)
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel(ylabel)
+        ax.grid(True)
+        ax.legend()
+        fig.tight_layout()
+        figs[name] = fig
+
+    single("fig_6_5a_position_x", "Position trajectories along x-axis", "x (mm)",
+           [(x[0] * 1e3, "robot", "-"), (xd[0] * 1e3, "reference x_d", "--")])
+    single("fig_6_5b_position_z", "Position trajectories along z-axis", "z (mm)",
+           [(x[2] * 1e3, "robot", "-"), (xd[2] * 1e3, "reference z_d", "--")])
+    fig = Figure(figsize=(5, 5))
+    ax = fig.add_subplot(1, 1, 1)
+    ax.plot(x[0] * 1e3, x[2] * 1e3, label="robot")
+    ax.plot(xd[0] * 1e3, xd[2] * 1e3, "--", label="reference")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("z (mm)")
+    ax.set_title("The X-Z trajectory")
+    ax.set_aspect("equal")
+    ax.grid(True)
+    ax.legend()
+    fig.tight_layout()
+    figs["fig_6_5c_xz_trajectory"] = fig
+    single("fig_6_5d_sliding_surfaces", "The sliding surfaces", "s (m/s)",
+           [(logs["sliding_surface_x"][0], "s_1", "-"), (logs["sliding_surface_z"][0], "s_2", "-")])
+    single("fig_6_5e_gradient_x", "Control input along x-direction", "∇B_x (mT/m)",
+           [(logs["magnetic_gradient"][0] * 1e3, "u_1", "-")])
+    single("fig_6_5f_gradient_z", "Control input along z-direction", "∇B_z (mT/m)",
+           [(logs["magnetic_gradient"][1] * 1e3, "u_2", "-")])
+    single("fig_6_5g_error_control_x", "Plot of ū_e1", "ū_e1 (m/s²)", [(logs["error_control"][0], "ū_e1", "-")])
+    single("fig_6_5h_error_control_z", "Plot of ū_e2", "ū_e2 (m/s²)", [(logs["error_control"][1], "ū_e2", "-")])
     return figs

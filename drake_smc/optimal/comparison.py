@@ -58,33 +58,47 @@ class BoundaryLayerSlidingModeController(LeafSystem):
 # Analytic HJB solution of Example 1: ẋ = -x³ + u, J = ∫ ½x² + u² dt
 # ---------------------------------------------------------------------------------------------
 def hjb_value_gradient_example1(x: float) -> float:
-    """``∇J = -2 (x³ - √(x⁶ + ½x²))`` (6.6.22), the root of (6.6.21) that makes J positive definite."""
-    return -2.0 * (x**3 - math.sqrt(x**6 + 0.5 * x * x))
+    """``∇J = 2x(√(x⁴ + ½) - x²)``: the root of (6.6.21) that makes J* positive definite.
+
+    For x ≥ 0 it is the thesis's (6.6.22) ``-2(x³ - √(x⁶ + ½x²))``. For x < 0 the printed form is
+    the wrong root: it stays positive, so J* would decrease as x moves away from 0 on that side.
+    The positive-definite solution is odd in x; see :func:`hjb_control_example1_as_printed`.
+    """
+    return 2.0 * x * (math.sqrt(x**4 + 0.5) - x * x)
 
 
 def hjb_control_example1(x: float) -> float:
-    """``u* = -½ ∇J = x³ - √(x⁶ + ½x²)`` (6.6.20), (6.6.23).
+    """``u* = -½ ∇J = x³ - x√(x⁴ + ½)`` (6.6.20) with the positive-definite root; equals the thesis's
+    (6.6.23) for x ≥ 0. Near 0, u* ≈ -x/√2: a stabilising linear feedback for either sign of x."""
+    return x**3 - x * math.sqrt(x**4 + 0.5)
 
-    Note ``u* = x³ - |x|√(x⁴ + ½)``: for x < 0 it is positive, as it must be (the thesis's form is
-    valid for both signs because of the square root).
-    """
+
+def hjb_control_example1_as_printed(x: float) -> float:
+    """(6.6.23) literally: ``u = x³ - √(x⁶ + ½x²)``. For x < 0 it is ≈ -|x|/√2 = +x/√2 near 0, which
+    pushes x further from 0: ẋ ≈ +|x|/√2 - ... The closed loop is unstable on the negative side, which is
+    the "HJB response begins to diverge" of Fig. 6.1 (a disturbance only has to push x below 0)."""
     return x**3 - math.sqrt(x**6 + 0.5 * x * x)
 
 
 def hjb_value_example1(x0: float) -> float:
-    """Value function ``J*(x0) = ∫₀^{x0} ∇J dx`` of (6.6.22) (adaptive quadrature, rtol 1e-12)."""
-    val, _ = quad(hjb_value_gradient_example1, 0.0, x0, epsabs=0.0, epsrel=1e-12, limit=200)
+    """Value function ``J*(x0) = ∫₀^{x0} ∇J dx`` of (6.6.22) (adaptive quadrature, rtol 1e-10)."""
+    val, _ = quad(hjb_value_gradient_example1, 0.0, x0, epsabs=1e-15, epsrel=1e-10, limit=200)
     return float(val)
 
 
 class HjbOptimalController(LeafSystem):
-    """The analytic HJB controller (6.6.23) of Example 1 as a system: ``estimated_state`` -> ``control``."""
+    """The analytic HJB controller of Example 1 as a system: ``estimated_state`` -> ``control``.
 
-    def __init__(self):
+    ``as_printed=False`` (default): the positive-definite root, :func:`hjb_control_example1`;
+    ``as_printed=True``: (6.6.23) exactly as the thesis prints it, :func:`hjb_control_example1_as_printed`.
+    """
+
+    def __init__(self, as_printed: bool = False):
         super().__init__()
+        self._law = hjb_control_example1_as_printed if as_printed else hjb_control_example1
         self._x_port = self.DeclareVectorInputPort("estimated_state", 1)
         self.DeclareVectorOutputPort("control", 1, self.CalcControl)
-        self.set_name("hjb_controller")
+        self.set_name("hjb_controller_as_printed" if as_printed else "hjb_controller")
 
     def CalcControl(self, context: Context, output: BasicVector) -> None:
-        output.SetAtIndex(0, hjb_control_example1(self._x_port.Eval(context)[0]))
+        output.SetAtIndex(0, self._law(self._x_port.Eval(context)[0]))

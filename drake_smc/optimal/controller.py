@@ -16,8 +16,6 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
 from drake_smc.optimal.augmented import (
-    augmented_drift,
-    f_bar,
     hjb_residual_rhs,
     input_vector,
     lyapunov_rate,
@@ -52,6 +50,10 @@ class OptimalSlidingModeController(LeafSystem):
 
     Ports: input ``estimated_state`` (n); outputs ``control`` (u, 1), ``sliding_surface`` (s, 1),
     ``critic_value`` ([V, V̇ of (6.4.3), v*], 3) and ``critic_state`` ([φ, w], state-only).
+
+    The default context has φ = 0, w = w0. Call :meth:`SetInitialState` with the plant's x(0) to
+    apply step 9, φ(0) = -Σ c_i x_i(0) - x_n(0) (Theorem 6.3.1). The controller cannot do this
+    itself, because x(0) belongs to the plant's context.
     """
 
     def __init__(
@@ -76,7 +78,8 @@ class OptimalSlidingModeController(LeafSystem):
         require_positive("epsilon", epsilon)
         require_positive("degeneracy_threshold", degeneracy_threshold)
         self._M, self._eps, self._eta = float(M), float(epsilon), float(M) / float(epsilon)
-        # Step 3: F(x̄), G (6.3.11) and f̄ (6.3.13) come from drake_smc.optimal.augmented.
+        # Step 3: F(x̄), G (6.3.11) and f̄ (6.3.13): drake_smc.optimal.augmented, evaluated inline in
+        # _terms for speed.
         self._G = input_vector(n)
         if not callable(f) or not callable(L):
             raise ValueError("f and L must be callables f(x, t) -> float and L(x) -> float")
@@ -93,6 +96,10 @@ class OptimalSlidingModeController(LeafSystem):
             raise ValueError(f"w0: expected {self._critic.num_weights} weights, got {w0.size}")
         self._w0 = w0
         self._threshold = float(degeneracy_threshold)
+        self._F_buffer = np.zeros(n + 1)  # F(x̄); row n+1 stays 0
+        self._deriv_buffer = np.zeros(1 + w0.size)
+        self._memo_key: tuple | None = None
+        self._memo: tuple = ()
 
         # Default state [φ = 0, w0]; SetInitialState applies Theorem 6.3.1 for a given x(0).
         self._state_index = self.DeclareContinuousState(BasicVector(np.concatenate(([0.0], w0))))
@@ -113,30 +120,48 @@ class OptimalSlidingModeController(LeafSystem):
         return self._critic
 
     def _terms(self, context: Context):
-        """Everything the callbacks need at this context, computed once per call."""
+        """Everything the callbacks need at this context. Memoised on (t, x, φ, w): the control
+        output and the derivatives are evaluated at the same point in every integrator stage."""
         x = self._x_port.Eval(context)
         z = context.get_continuous_state_vector().CopyToVector()
+        t = context.get_time()
+        key = (t, *x.tolist(), *z.tolist())
+        if key == self._memo_key:
+            return self._memo
+        n = self._n
         phi, w = z[0], z[1:]
-        xbar = np.append(x, phi)
-        s = integral_surface(x, self._c, phi)
-        fx = self._f(x, context.get_time())
-        fbar = f_bar(fx, xbar, self._c, self._eta)
+        xbar = np.empty(n + 1)
+        xbar[:n] = x
+        xbar[n] = phi
+        chain = float(self._c @ x[1:]) if n > 1 else 0.0  # Σ c_i x_{i+1}
+        s = (float(self._c @ x[: n - 1]) if n > 1 else 0.0) + x[n - 1] + phi  # (6.3.3)
+        fx = self._f(x, t)
+        # (6.3.13) and row n of (6.3.11) written through s: f̄ = f + Σ c_i x_{i+1} + η s and
+        # F_n = -Σ c_i x_{i+1} - η s (identical expansions; tests check them against augmented.py).
+        fbar = fx + chain + self._eta * s
+        F = self._F_buffer
+        F[: n - 1] = x[1:]
+        F[n - 1] = -chain - self._eta * s
         V, dh_dw, lam = self._critic.evaluate(w, xbar)
-        g_lam = lam[-1] - lam[-2]  # Gᵀλ with G = [0, …, -1, 1]
+        g_lam = lam[n] - lam[n - 1]  # Gᵀλ with G = [0, …, -1, 1]
         v = optimal_phi_rate(fbar, g_lam)  # Step 7: v* (6.3.16)
-        return x, xbar, w, s, fx, fbar, V, dh_dw, lam, g_lam, v
+        self._memo_key = key
+        self._memo = (x, F, s, fx, fbar, V, dh_dw, lam, g_lam, v)
+        return self._memo
 
     # -- Steps 6-7: weight update and φ̇ = v* ---------------------------------------------------
     def DoCalcTimeDerivatives(self, context: Context, derivatives) -> None:
-        x, xbar, w, s, fx, fbar, V, S, lam, g_lam, v = self._terms(context)
-        F = augmented_drift(xbar, self._c, self._eta)
+        x, F, _, _, fbar, _, S, lam, g_lam, v = self._terms(context)
         r = hjb_residual_rhs(self._L(x), lam, F, fbar, g_lam)  # (6.3.24)-(6.3.25)
         w_dot = minimum_norm_weight_rate(S, r, self._threshold)  # Step 6: (6.3.26)
-        derivatives.get_mutable_vector().SetFromVector(np.concatenate(([v], w_dot)))
+        out = self._deriv_buffer
+        out[0] = v
+        out[1:] = w_dot
+        derivatives.get_mutable_vector().SetFromVector(out)
 
     # -- Step 8: the control law -----------------------------------------------------------------
     def CalcControl(self, context: Context, output: BasicVector) -> None:
-        x, _, _, s, fx, _, _, _, _, _, v = self._terms(context)
+        x, _, s, fx, _, _, _, _, _, v = self._terms(context)
         # (6.3.4) with φ̇ = v*; inside |s| <= ε this is exactly (6.3.8).
         u = -np.dot(self._c, x[1:]) - fx - v - self._M * saturation(s, self._eps)
         output.SetAtIndex(0, u)
@@ -147,7 +172,7 @@ class OptimalSlidingModeController(LeafSystem):
         output.SetAtIndex(0, integral_surface(x, self._c, phi))
 
     def CalcCriticValue(self, context: Context, output: BasicVector) -> None:
-        x, _, _, _, _, _, V, _, _, g_lam, v = self._terms(context)
+        x, _, _, _, _, V, _, _, g_lam, v = self._terms(context)
         output.SetFromVector([V, lyapunov_rate(self._L(x), g_lam), v])
 
     # -- Step 9: φ(0) so that s(0) = 0 -------------------------------------------------------------
