@@ -73,9 +73,10 @@ def check_series_convergence(x1_initial: float, alpha: float, p: int, q: int) ->
 
     (5.3.4)/(5.3.12): ``1 < p/q < 2``, ``α > 0`` and ``r = α |x1(0)|^{p/q-1} <= 1``. The thesis
     writes ``< 1`` (the ratio test); at ``r = 1`` the test is inconclusive but the terms decay
-    like ``n^{-1-q/p}``, so the series still converges absolutely, and Table 5.1 itself uses
-    ``r = 1`` (``α = 1/|x1(0)|^{p/q-1}``). We therefore accept ``r <= 1`` and reject ``r > 1``,
-    for which the terms grow like ``r^n`` and the series diverges.
+    like ``n^{q/p-2}`` (``|C(m, n)| ~ n^{q/p-1}``, ``e_n ~ n``), so the series still converges
+    absolutely, and Table 5.1 itself uses ``r = 1`` (``α = 1/|x1(0)|^{p/q-1}``). We therefore
+    accept ``r <= 1`` and reject ``r > 1``, for which the terms grow like ``r^n`` and the series
+    diverges.
     """
     require_odd_ratio(p, q)
     require_positive("alpha", alpha)
@@ -90,9 +91,7 @@ def check_series_convergence(x1_initial: float, alpha: float, p: int, q: int) ->
     return r
 
 
-def nftsm_series_terms(
-    x1_initial: float, alpha: float, beta: float, p: int, q: int, n_terms: int
-) -> np.ndarray:
+def nftsm_series_terms(x1_initial: float, alpha: float, beta: float, p: int, q: int, n_terms: int) -> np.ndarray:
     """The first ``n_terms`` terms ``a_1 ... a_n`` of ``t2`` (5.3.10), each in seconds.
 
     ``a_n = C(m, n) α^n |x1(0)|^{e_n} / (e_n β^{q/p})`` with ``m = -q/p`` and
@@ -111,16 +110,12 @@ def nftsm_series_terms(
     return binom * r**n * x ** (1.0 - c) / (exponent * beta**c)
 
 
-def nftsm_series_t2(
-    x1_initial: float, alpha: float, beta: float, p: int, q: int, n_terms: int
-) -> float:
+def nftsm_series_t2(x1_initial: float, alpha: float, beta: float, p: int, q: int, n_terms: int) -> float:
     """``t2`` (5.3.10) truncated to its first ``n_terms`` terms (``a_1`` < 0, alternating)."""
     return float(np.sum(nftsm_series_terms(x1_initial, alpha, beta, p, q, n_terms)))
 
 
-def nftsm_settling_time(
-    x1_initial: float, alpha: float, beta: float, p: int, q: int, terms: int = 3
-) -> float:
+def nftsm_settling_time(x1_initial: float, alpha: float, beta: float, p: int, q: int, terms: int = 3) -> float:
     """NFTSM settling time (5.3.8) ``t_s = t1 + t2`` truncated to ``terms`` terms in all.
 
     ``terms = 3`` is the thesis's "formula (3 terms)" of Table 5.1: ``t1 + a_1 + a_2``.
@@ -131,9 +126,7 @@ def nftsm_settling_time(
     return t1 + nftsm_series_t2(x1_initial, alpha, beta, p, q, int(terms) - 1)
 
 
-def nftsm_settling_time_exact(
-    x1_initial: float, alpha: float, beta: float, p: int, q: int
-) -> float:
+def nftsm_settling_time_exact(x1_initial: float, alpha: float, beta: float, p: int, q: int) -> float:
     """The integral (5.3.5) in closed form, the limit of the series (5.3.8)-(5.3.10).
 
     ``∫_0^X x^{-c} (1 + α x^k)^{-c} dx / β^c = t1 · 2F1(c, s/k; 1 + s/k; -α X^k)`` with

@@ -85,10 +85,10 @@ def sig(x: Any, a: float) -> Any:
 # --------------------------------------------------------------------------------------------
 def _sgn_scalar(s: Any) -> Any:
     if isinstance(s, _SCALAR_FLOAT):
-        return (1.0 if s > 0 else (-1.0 if s < 0 else 0.0))
+        return 1.0 if s > 0 else (-1.0 if s < 0 else 0.0)
     if isinstance(s, AutoDiffXd):
         v = s.value()
-        return (1.0 if v > 0 else (-1.0 if v < 0 else 0.0))  # piecewise constant: zero derivative
+        return 1.0 if v > 0 else (-1.0 if v < 0 else 0.0)  # piecewise constant: zero derivative
     if _is_symbolic(s):
         s = _as_expression(s)
         return if_then_else(s > 0.0, 1.0, if_then_else(s < 0.0, -1.0, 0.0))
@@ -98,7 +98,7 @@ def _sgn_scalar(s: Any) -> Any:
 def sgn(s: Any) -> Any:
     """Signum switching function ``sgn(s)`` of (1.1.5), (4.4.18), (5.2.4), (5.4.1): -1, 0 or +1."""
     if isinstance(s, _SCALAR_FLOAT):
-        return (1.0 if s > 0 else (-1.0 if s < 0 else 0.0))
+        return 1.0 if s > 0 else (-1.0 if s < 0 else 0.0)
     if isinstance(s, np.ndarray) and s.dtype != object:
         return np.sign(s).astype(float)
     if isinstance(s, AutoDiffXd | Expression | Variable):

@@ -14,7 +14,12 @@ from drake_smc.second_order.classic_smc import ClassicSmcController, classic_smc
 from drake_smc.second_order.closed_loop import ClosedLoop, make_closed_loop
 from drake_smc.second_order.nftsm import NftsmController, nftsm_control
 from drake_smc.second_order.plant import SecondOrderPlant
-from drake_smc.second_order.reduced_dynamics import ReducedSlidingDynamics, measure_settling_time
+from drake_smc.second_order.reduced_dynamics import (
+    ReducedDynamicsRun,
+    ReducedSlidingDynamics,
+    measure_settling_time,
+    simulate_reduced_dynamics,
+)
 from drake_smc.second_order.tsm import ControlSingularity, TsmController, tsm_control
 
 __all__ = [
@@ -22,6 +27,7 @@ __all__ = [
     "ClosedLoop",
     "ControlSingularity",
     "NftsmController",
+    "ReducedDynamicsRun",
     "ReducedSlidingDynamics",
     "SecondOrderPlant",
     "TsmController",
@@ -29,5 +35,6 @@ __all__ = [
     "make_closed_loop",
     "measure_settling_time",
     "nftsm_control",
+    "simulate_reduced_dynamics",
     "tsm_control",
 ]

@@ -9,17 +9,22 @@ localises that crossing inside an integration step and ends the run there.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
+import numpy as np
 from pydrake.systems.analysis import SimulatorConfig
 from pydrake.systems.framework import (
     BasicVector,
     Context,
     ContinuousState,
+    Diagram,
+    DiagramBuilder,
     EventStatus,
     LeafSystem,
     PublishEvent,
     WitnessFunctionDirection,
 )
+from pydrake.systems.primitives import LogVectorOutput
 
 from drake_smc.settling import reduced_sliding_rate
 from drake_smc.simulation import simulate
@@ -58,9 +63,7 @@ class ReducedSlidingDynamics(LeafSystem):
     def set_initial_state(self, context: Context, x1_initial: float) -> None:
         if x1_initial == 0 or not math.isfinite(x1_initial):
             raise ValueError(f"x1_initial must be finite and non-zero, got {x1_initial}")
-        context.get_mutable_numeric_parameter(self._direction_index).SetAtIndex(
-            0, 1.0 if x1_initial > 0 else -1.0
-        )
+        context.get_mutable_numeric_parameter(self._direction_index).SetAtIndex(0, 1.0 if x1_initial > 0 else -1.0)
         self.settled_at = None
         context.SetContinuousState([float(x1_initial)])
 
@@ -78,9 +81,48 @@ class ReducedSlidingDynamics(LeafSystem):
 
     def DoCalcTimeDerivatives(self, context: Context, derivatives: ContinuousState) -> None:
         x1 = context.get_continuous_state_vector()[0]
-        derivatives.get_mutable_vector().SetAtIndex(
-            0, reduced_sliding_rate(x1, self.alpha, self.beta, self.p, self.q)
-        )
+        derivatives.get_mutable_vector().SetAtIndex(0, reduced_sliding_rate(x1, self.alpha, self.beta, self.p, self.q))
+
+
+@dataclass
+class ReducedDynamicsRun:
+    settling_time: float  # s, localised crossing of |x1| = tolerance (nan if not reached)
+    t: np.ndarray  # (N,) s
+    x1: np.ndarray  # (N,)
+    diagram: Diagram
+
+
+def simulate_reduced_dynamics(
+    x1_initial: float,
+    alpha: float,
+    beta: float,
+    p: int,
+    q: int,
+    *,
+    tolerance: float = 1e-6,
+    config: SimulatorConfig | None = None,
+    max_duration: float = 60.0,
+    logging_period: float = 0.0,
+) -> ReducedDynamicsRun:
+    """Simulate (5.3.3) from ``x1_initial`` until ``|x1| = tolerance`` (or ``max_duration``).
+
+    The witness is localised to the integrator's accuracy (``config.accuracy``, also set in
+    the context, which witness isolation needs). ``alpha = 0`` is the NTSM.
+    """
+    config = config or SimulatorConfig(integration_scheme="runge_kutta3", accuracy=1e-8, max_step_size=0.01)
+    builder = DiagramBuilder()
+    system = builder.AddNamedSystem("reduced_dynamics", ReducedSlidingDynamics(alpha, beta, p, q, tolerance))
+    logger = LogVectorOutput(system.GetOutputPort("state"), builder, logging_period)
+    logger.set_name("x1_logger")
+    diagram = builder.Build()
+    diagram.set_name("nftsm_reduced_dynamics" if alpha > 0 else "ntsm_reduced_dynamics")
+    context = diagram.CreateDefaultContext()
+    context.SetAccuracy(config.accuracy if config.accuracy > 0 else 1e-8)
+    system.set_initial_state(system.GetMyMutableContextFromRoot(context), x1_initial)
+    simulate(diagram, max_duration, config, context=context)
+    log = logger.FindLog(context)
+    t_settle = system.settled_at[0] if system.settled_at is not None else math.nan
+    return ReducedDynamicsRun(t_settle, log.sample_times().copy(), log.data()[0].copy(), diagram)
 
 
 def measure_settling_time(
@@ -96,20 +138,11 @@ def measure_settling_time(
 ) -> float:
     """Simulate (5.3.3) from ``x1_initial`` until ``|x1| = tolerance`` and return that time (s).
 
-    The witness is localised to the integrator's accuracy (``config.accuracy``; set in the
-    context as well, which witness isolation needs). Raises ``RuntimeError`` if the tolerance
-    is not reached within ``max_duration``.
+    Raises ``RuntimeError`` if the tolerance is not reached within ``max_duration``.
     """
-    system = ReducedSlidingDynamics(alpha, beta, p, q, tolerance)
-    config = config or SimulatorConfig(
-        integration_scheme="runge_kutta3", accuracy=1e-8, max_step_size=0.01
+    run = simulate_reduced_dynamics(
+        x1_initial, alpha, beta, p, q, tolerance=tolerance, config=config, max_duration=max_duration
     )
-    context = system.CreateDefaultContext()
-    context.SetAccuracy(config.accuracy)
-    system.set_initial_state(context, x1_initial)
-    simulate(system, max_duration, config, context=context)
-    if system.settled_at is None:
-        raise RuntimeError(
-            f"|x1| did not reach {tolerance:g} within {max_duration} s from x1(0) = {x1_initial}"
-        )
-    return system.settled_at[0]
+    if math.isnan(run.settling_time):
+        raise RuntimeError(f"|x1| did not reach {tolerance:g} within {max_duration} s from x1(0) = {x1_initial}")
+    return run.settling_time

@@ -8,6 +8,10 @@ The state can stay finite through that point (the singular term is integrable in
 watching the state is not enough: the controller itself raises :class:`ControlSingularity`
 (a ``RuntimeError``, which :func:`drake_smc.simulation.simulate` reports as
 ``SimulationDiverged`` naming the time and state) once ``|u|`` exceeds ``control_bound``.
+An error-controlled integrator may step across ``x1 = 0`` without evaluating the law close
+enough to exceed any fixed bound, so a witness function on ``x1`` also localises every zero
+crossing and raises there if ``|x2| > crossing_velocity_tolerance`` (the singular condition
+itself). Witness isolation needs the context's accuracy set (``context.SetAccuracy``).
 """
 
 from __future__ import annotations
@@ -15,7 +19,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, Context
+from pydrake.systems.framework import (
+    BasicVector,
+    Context,
+    PublishEvent,
+    WitnessFunctionDirection,
+)
 
 from drake_smc.second_order._controller_base import SecondOrderRegulator
 from drake_smc.sliding import check_terminal_exponents
@@ -63,7 +72,8 @@ class TsmController(SecondOrderRegulator):
         gain: float,
         eps: float = 0.0,
         cubic_coefficient: float = 0.0,
-        control_bound: float = 1e6,
+        control_bound: float = 1e4,
+        crossing_velocity_tolerance: float | None = 1e-3,
     ):
         check_terminal_exponents(p, q, nonsingular=False)
         require_positive("beta", beta)
@@ -75,6 +85,35 @@ class TsmController(SecondOrderRegulator):
         self.gain, self.eps = float(gain), float(eps)
         self.cubic_coefficient = float(cubic_coefficient)
         self.control_bound = float(control_bound)
+        self._witnesses = []
+        if crossing_velocity_tolerance is not None:
+            require_positive("crossing_velocity_tolerance", crossing_velocity_tolerance)
+            self.crossing_velocity_tolerance = float(crossing_velocity_tolerance)
+            self._witnesses.append(
+                self.MakeWitnessFunction(
+                    "x1 crosses zero (TSM singularity if x2 != 0)",
+                    WitnessFunctionDirection.kCrossesZero,
+                    lambda context: float(self._x.Eval(context)[0]),
+                    PublishEvent(self._on_x1_crossing),
+                )
+            )
+
+    def DoGetWitnessFunctions(self, context: Context):
+        return self._witnesses
+
+    def _on_x1_crossing(self, context: Context, event) -> None:
+        x = self._x.Eval(context)
+        if abs(x[1]) > self.crossing_velocity_tolerance:
+            t = context.get_time()
+            u = self._law(float(x[0]), float(x[1]))[0]
+            raise ControlSingularity(
+                f"TSM control (5.2.4) singular at t = {t:.6g} s: x1 crosses 0 with "
+                f"x2 = {x[1]:.6g} ≠ 0 (state x = [{x[0]:.3g}, {x[1]:.6g}], u = {u:.4g}); "
+                "the term |x1|^(q/p-1) x2 is unbounded there",
+                t,
+                np.array([x[0], x[1]]),
+                u,
+            )
 
     def _law(self, x1: float, x2: float) -> tuple[float, float]:
         f = -self.cubic_coefficient * x1 * x1 * x1
