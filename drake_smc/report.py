@@ -49,10 +49,14 @@ def notes_by_chapter(path: Path = NOTES_PATH) -> dict[int, list[str]]:
             continue
         heading = section.splitlines()[0]
         chapters: set[int] = set()
-        for m in re.finditer(r"(?:[Cc]hapters?|ch\.)\s*(\d)(?:\s*(?:-|–|and|,|&)\s*(\d))?", heading):
-            lo = int(m.group(1))
-            hi = int(m.group(2)) if m.group(2) else lo
-            chapters.update(range(lo, hi + 1))
+        # "Chapter 4", "ch. 5", "Chapters 2-3" (a range), "Chapters 1 and 5" / "1, 5" (a list).
+        for m in re.finditer(r"(?:[Cc]hapters?|ch\.)\s*(\d)((?:\s*(?:-|–|and|,|&)\s*\d)*)", heading):
+            chapters.add(int(m.group(1)))
+            prev = int(m.group(1))
+            for sep, num in re.findall(r"\s*(-|–|and|,|&)\s*(\d)", m.group(2)):
+                n = int(num)
+                chapters.update(range(prev, n + 1) if sep in "-–" else [n])
+                prev = n
         for c in chapters:
             out.setdefault(c, []).append("#" + section.strip())  # demote to level 3
     return out
@@ -101,8 +105,9 @@ def build_report_markdown(
         failed = sum(1 for o in outs if o is None or o.status == "failed")
         wall = sum(o.wall_time for o in outs if o is not None)
         state = "ok" if failed == 0 else f"{failed} failed"
+        description = sf.description.replace("|", "\\|")
         lines.append(f"| [{sf.name}](#{sf.name}) | {sf.chapter} | {len(sf.points)} | {state} | {wall:.1f} | "
-                     f"{sf.description} |")
+                     f"{description} |")
     notes = notes_by_chapter()
     chapters = sorted({sf.chapter for sf in scenario_files} | set(notes))
     for chapter in chapters:

@@ -47,12 +47,14 @@ class Table:
 
     def to_markdown(self, float_format: str = "{:.4g}") -> str:
         def fmt(v: Any) -> str:
+            if v is None or (isinstance(v, float | np.floating) and np.isnan(v)):
+                return "—"
             if isinstance(v, float | np.floating):
-                return "n/a" if not np.isfinite(v) and np.isnan(v) else float_format.format(v)
-            return str(v)
+                return float_format.format(v)
+            return str(v).replace("|", "\\|").replace("\n", " ")
 
         lines = [f"**{self.name}**: {self.title}", ""]
-        lines.append("| " + " | ".join(self.columns) + " |")
+        lines.append("| " + " | ".join(fmt(c) for c in self.columns) + " |")
         lines.append("|" + "---|" * len(self.columns))
         for row in self.rows:
             lines.append("| " + " | ".join(fmt(v) for v in row) + " |")
