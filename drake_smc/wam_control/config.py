@@ -7,8 +7,6 @@ the matching LeafSystem of :mod:`drake_smc.wam_control.controllers`; gains are p
 chapter-5 ones (K = 10, A = 5, B = 0.2, p/q = 5/3, ε = 0.01) are the thesis's (§5.6).
 """
 
-from __future__ import annotations
-
 import dataclasses as dc
 
 import numpy as np
@@ -41,6 +39,10 @@ class Backstepping:
     def label(self) -> str:
         return "Backstepping"
 
+    def surface_velocity_error(self, e: np.ndarray) -> np.ndarray:
+        """ė with e2 = ė + K1 e = 0."""
+        return -_gain("k1", self.k1, e.size) * e
+
 
 @dc.dataclass
 class BoundaryLayerSmc:
@@ -59,6 +61,10 @@ class BoundaryLayerSmc:
     def label(self) -> str:
         return "SMC" if self.switching != "sign" else "SMC (sgn)"
 
+    def surface_velocity_error(self, e: np.ndarray) -> np.ndarray:
+        """ė on S = ė + λe = 0 (4.4.13)."""
+        return -_gain("lam", self.lam, e.size) * e
+
 
 @dc.dataclass
 class Ntsmc:
@@ -75,12 +81,24 @@ class Ntsmc:
 
     def make(self, nominal: NominalModel | None, n: int = 4) -> controllers.NonsingularTerminalSmc:
         return controllers.NonsingularTerminalSmc(
-            _gain("b", self.b, n), _gain("k", self.k, n), self.p, self.q, self.eps, self.rho,
-            self.gamma, nominal, n, self.switching,
-        )  # fmt: skip
+            _gain("b", self.b, n),
+            _gain("k", self.k, n),
+            self.p,
+            self.q,
+            self.eps,
+            self.rho,
+            self.gamma,
+            nominal,
+            n,
+            self.switching,
+        )
 
     def label(self) -> str:
         return "NTSMC"
+
+    def surface_velocity_error(self, e: np.ndarray) -> np.ndarray:
+        """ė on s = e + B sig^{p/q}(ė) = 0 (5.2.7)."""
+        return laws.surface_velocity_error(e, np.zeros(e.size), _gain("b", self.b, e.size), self.p, self.q)
 
 
 @dc.dataclass
@@ -101,15 +119,34 @@ class Nftsmc:
     error_bound: list[float] = dc.field(default_factory=lambda: _four(0.1))
 
     def make(self, nominal: NominalModel | None, n: int = 4) -> controllers.NonsingularFastTerminalSmc:
-        kw = dict(b=_gain("b", self.b, n), k=_gain("k", self.k, n), p=self.p, q=self.q, eps=self.eps,
-                  rho=self.rho, gamma=self.gamma, nominal=nominal, num_joints=n,
-                  switching=self.switching)  # fmt: skip
+        kw = dict(
+            b=_gain("b", self.b, n),
+            k=_gain("k", self.k, n),
+            p=self.p,
+            q=self.q,
+            eps=self.eps,
+            rho=self.rho,
+            gamma=self.gamma,
+            nominal=nominal,
+            num_joints=n,
+            switching=self.switching,
+        )
         if self.alpha_rule:
             return controllers.NonsingularFastTerminalSmc(error_bound=_gain("error_bound", self.error_bound, n), **kw)
         return controllers.NonsingularFastTerminalSmc(a=_gain("a", self.a, n), **kw)
 
     def label(self) -> str:
         return "NFTSMC"
+
+    def surface_velocity_error(self, e: np.ndarray) -> np.ndarray:
+        """ė on S = 0 of (5.5.2), with this config's A (or the α rule's)."""
+        n = e.size
+        a = (
+            laws.nftsm_alpha(_gain("error_bound", self.error_bound, n), self.p, self.q)
+            if self.alpha_rule
+            else _gain("a", self.a, n)
+        )
+        return laws.surface_velocity_error(e, a, _gain("b", self.b, n), self.p, self.q)
 
 
 ControllerConfig = Backstepping | BoundaryLayerSmc | Ntsmc | Nftsmc

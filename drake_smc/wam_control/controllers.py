@@ -24,7 +24,12 @@ from drake_smc.wam_control.nominal import NominalModel
 
 
 class _TrackingController(LeafSystem):
-    """Shared ports and caching; subclasses set ``self._law(e, ė, q̈_d) -> (v, S)``."""
+    """Shared ports and caching. Subclasses set either ``self._joint_law(e_i, ė_i, q̈_d,i, *gains_i)
+    -> (v_i, S_i)`` with ``self._joint_gains`` (one tuple per joint; the fast path), or the vector
+    ``self._law(e, ė, q̈_d) -> (v, S)``."""
+
+    _joint_law = None
+    _joint_gains: tuple = ()
 
     def __init__(self, nominal: NominalModel | None, num_joints: int | None = None) -> None:
         super().__init__()
@@ -60,10 +65,18 @@ class _TrackingController(LeafSystem):
 
     def _calc_law(self, context: Context, value: AbstractValue) -> None:
         n = self.num_joints
+        out = value.get_mutable_value()
+        if self._joint_law is not None:
+            # Python floats: for 4 joints much cheaper than small numpy arrays (see laws.py).
+            x = self._state_port.Eval(context).tolist()
+            d = self._desired_port.Eval(context).tolist()
+            law = self._joint_law
+            for i, gains in enumerate(self._joint_gains):
+                out[i], out[n + i] = law(x[i] - d[i], x[n + i] - d[n + i], d[2 * n + i], *gains)
+            return
         x = self._state_port.Eval(context)
         d = self._desired_port.Eval(context)
         v, s = self._law(x[:n] - d[:n], x[n:] - d[n : 2 * n], d[2 * n :])
-        out = value.get_mutable_value()
         out[:n] = v
         out[n:] = s
 
@@ -113,8 +126,8 @@ class Backstepping(_TrackingController):
         n = self.num_joints
         self.k1 = laws.check_gains("k1", k1, n)
         self.k2 = laws.check_gains("k2", k2, n)
-        k1v, k2v = self.k1, self.k2
-        self._law = lambda e, ed, qdd: laws.backstepping_acceleration(e, ed, qdd, k1v, k2v)
+        self._joint_law = laws.backstepping_joint
+        self._joint_gains = tuple((float(a), float(b)) for a, b in zip(self.k1, self.k2))
         self.set_name("backstepping")
 
 
@@ -137,9 +150,14 @@ class BoundaryLayerSmc(_TrackingController):
         _check_switching(eps, switching)
         self.eps, self.switching = float(eps), switching
         lam_v, k_v, eps_v = self.lam, self.k, self.eps
-        self._law = lambda e, ed, qdd: laws.boundary_layer_smc_acceleration(
-            e, ed, qdd, lam_v, k_v, eps_v, switching
-        )
+        if switching == "vector":
+            self._law = lambda e, ed, qdd: laws.boundary_layer_smc_acceleration(
+                e, ed, qdd, lam_v, k_v, eps_v, switching
+            )
+        else:
+            self._joint_law = laws.boundary_layer_smc_joint
+            sign = switching == "sign"
+            self._joint_gains = tuple((float(a), float(b), eps_v, sign) for a, b in zip(lam_v, k_v))
         self.set_name("boundary_layer_smc")
 
 
@@ -170,6 +188,12 @@ class NonsingularTerminalSmc(_TrackingController):
         self._law = lambda e, ed, qdd: laws.ntsmc_acceleration(
             e, ed, qdd, b_v, k_v, pi, qi, rho=rg, gamma=float(gamma), eps=eps_v, switching=switching
         )
+        if switching != "vector":
+            self._joint_law = laws.nftsmc_joint
+            robust = k_v + rg * float(gamma)
+            self._joint_gains = tuple(
+                (0.0, 1.0 / bb, float(kk), pi, qi, eps_v, switching == "sign") for bb, kk in zip(b_v, robust)
+            )
         self.set_name("ntsmc")
 
 
@@ -211,4 +235,11 @@ class NonsingularFastTerminalSmc(_TrackingController):
         self._law = lambda e, ed, qdd: laws.nftsmc_acceleration(
             e, ed, qdd, a_v, b_v, k_v, pi, qi, rho=r, gamma=g, eps=eps_v, switching=switching
         )
+        if switching != "vector":
+            self._joint_law = laws.nftsmc_joint
+            robust = k_v + r * g
+            self._joint_gains = tuple(
+                (float(aa), 1.0 / bb, float(kk), pi, qi, eps_v, switching == "sign")
+                for aa, bb, kk in zip(a_v, b_v, robust)
+            )
         self.set_name("nftsmc")

@@ -20,8 +20,6 @@
   plant receives), ``effort_without_gravity`` (τ - G) and ``sliding_surface`` (S).
 """
 
-from __future__ import annotations
-
 import dataclasses as dc
 
 import numpy as np
@@ -74,6 +72,7 @@ class WamTrackingHandles:
     controller: object
     nominal: object
     loggers: dict
+    holds: list = dc.field(default_factory=list)  # the ZeroOrderHolds of the 500 Hz mode
 
 
 def make_wam_tracking_diagram(config: WamTrackingDiagramConfig) -> tuple[Diagram, WamTrackingHandles]:
@@ -120,10 +119,13 @@ def make_wam_tracking_diagram(config: WamTrackingDiagramConfig) -> tuple[Diagram
         effort = controller.GetOutputPort("effort_without_gravity")
     surface = controller.GetOutputPort("sliding_surface")
 
+    holds: list = []
     if config.control_period > 0.0:
+
         def hold(name: str, port: OutputPort) -> OutputPort:
             zoh = builder.AddNamedSystem(name, ZeroOrderHold(config.control_period, n))
             builder.Connect(port, zoh.get_input_port())
+            holds.append(zoh)
             return zoh.get_output_port()
 
         tau = hold("zero_order_hold", tau)
@@ -149,7 +151,7 @@ def make_wam_tracking_diagram(config: WamTrackingDiagramConfig) -> tuple[Diagram
         logger.set_name(f"log_{name}")
     diagram = builder.Build()
     diagram.set_name("wam_tracking")
-    return diagram, WamTrackingHandles(plant, controller, nominal, loggers)
+    return diagram, WamTrackingHandles(plant, controller, nominal, loggers, holds)
 
 
 def set_initial_state(diagram: Diagram, handles: WamTrackingHandles, context, q0, qd0=None) -> None:
@@ -158,6 +160,12 @@ def set_initial_state(diagram: Diagram, handles: WamTrackingHandles, context, q0
     handles.plant.SetPositions(plant_context, as_finite_vector("q0", q0, NUM_JOINTS))
     qd0 = np.zeros(NUM_JOINTS) if qd0 is None else as_finite_vector("qd0", qd0, NUM_JOINTS)
     handles.plant.SetVelocities(plant_context, qd0)
+    # Start each hold at the value it samples at t = 0 (its default is 0), so the logs' first sample
+    # shows the torque actually applied from t = 0 instead of a spurious jump from zero.
+    for zoh in handles.holds:
+        zoh_context = zoh.GetMyMutableContextFromRoot(context)
+        value = zoh.get_input_port().Eval(zoh_context)
+        zoh_context.get_mutable_discrete_state_vector().SetFromVector(value)
 
 
 def read_logs(handles: WamTrackingHandles, context) -> dict[str, np.ndarray]:

@@ -9,6 +9,12 @@ Errors follow the thesis: ``e = q - q_d``, ``ė = q̇ - q̇_d``.
 
 The functions do not validate (they run inside the simulation loop); the controller systems
 check their gains once with :func:`check_gains`.
+
+Each law exists twice: on numpy vectors (all joints at once; the reference form, also for analysis)
+and per joint on Python floats (``*_joint``), which the LeafSystems call in their loop: for 4
+joints, scalar float arithmetic through the same :mod:`drake_smc.sliding` functions is ≈ 5× faster
+than a chain of small numpy ufunc calls (each costs ≈ 0.5-1 µs). Tests check that both agree. The
+coupled ``vector`` switching (S/(‖S‖+ε)) has only the vector form.
 """
 
 from __future__ import annotations
@@ -19,6 +25,7 @@ from drake_smc.sliding import (
     boundary_layer,
     check_terminal_exponents,
     linear_surface,
+    nftsm_surface,
     nftsm_surface_matrix,
     sgn,
     sig,
@@ -130,6 +137,48 @@ def ntsmc_acceleration(
     s = e + b * sig(e_dot, r)
     equivalent = (q / p) * sig(e_dot, 2.0 - r) / b
     return qdd_d - equivalent - (k + rho * gamma) * switching_term(s, eps, switching), s
+
+
+def surface_velocity_error(e: np.ndarray, a: np.ndarray, b: np.ndarray, p: int, q: int) -> np.ndarray:
+    """The ė that puts ``e`` on the NFTSM manifold (5.5.2), S = 0:
+    ``ė = -sig^{q/p}((e + A sig^{p/q}(e)) / B)`` (A = 0 gives the NTSM manifold (5.2.7))."""
+    return -sig((e + a * sig(e, p / q)) / b, q / p)
+
+
+# -- per-joint float forms (the controllers' hot path) -------------------------------------------
+def backstepping_joint(e: float, e_dot: float, qdd_d: float, k1: float, k2: float) -> tuple[float, float]:
+    """One joint of :func:`backstepping_acceleration`: ``(v, e2)``."""
+    return qdd_d - (k1 + k2) * e_dot - (1.0 + k1 * k2) * e, e_dot + k1 * e
+
+
+def boundary_layer_smc_joint(
+    e: float, e_dot: float, qdd_d: float, lam: float, k: float, eps: float, use_sign: bool
+) -> tuple[float, float]:
+    """One joint of :func:`boundary_layer_smc_acceleration` (per-joint or sign switching)."""
+    s = e_dot + lam * e
+    return qdd_d - lam * e_dot - k * (sgn(s) if use_sign else boundary_layer(s, eps)), s
+
+
+def nftsmc_joint(
+    e: float,
+    e_dot: float,
+    qdd_d: float,
+    alpha: float,
+    beta: float,
+    k: float,
+    p: int,
+    q: int,
+    eps: float,
+    use_sign: bool,
+) -> tuple[float, float]:
+    """One joint of :func:`nftsmc_acceleration` (``alpha = 0``: of :func:`ntsmc_acceleration`).
+
+    ``beta`` = 1/B_ii (the thesis's β_i); ``k`` is the whole robust gain ``k_i + ργ``.
+    """
+    r = p / q
+    s = nftsm_surface(e, e_dot, alpha, beta, p, q)
+    equivalent = (q / p + alpha * abs(e) ** (r - 1.0)) * sig(e_dot, 2.0 - r) * beta
+    return qdd_d - equivalent - k * (sgn(s) if use_sign else boundary_layer(s, eps)), s
 
 
 def nftsm_alpha(error_bound: np.ndarray | float, p: int, q: int) -> np.ndarray:

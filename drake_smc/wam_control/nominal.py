@@ -12,8 +12,6 @@ to emulate the model mismatch of the hardware. Sign convention: ``M q̈ + C + G 
 ``G = -CalcGravityGeneralizedForces`` in Drake's terms.
 """
 
-from __future__ import annotations
-
 import dataclasses as dc
 from abc import ABC, abstractmethod
 

@@ -1,0 +1,27 @@
+description: "Table 5.4 (simulation half): NFTSMC individual-joint tracking, K=10, A=5, B=0.2, eps=0.01, d=0, joints x omega"
+chapter: 5
+duration: 5.236              # s: one full period of the fastest reference (2*pi/1.2); the thesis states none (notes)
+logging_period: 0.002        # s
+random_seed: 0
+simulator:
+  # Fixed-step RK2, 1 ms: error control fights the sig(e_dot)^(1/3) term; why in docs/notes/wam_tracking.md
+  integration_scheme: runge_kutta2
+  max_step_size: 0.001
+  use_error_control: false
+  accuracy: 1.0e-4
+experiment: !WamTracking
+  motion: individual
+  chapter: 5                 # 5.6 initial positions; A = 1 for every joint
+  control_period: 0.0        # continuous-time law
+  thesis_table: "5.4_simulation"
+  plot_omegas: [1.0]         # the figures of Table 5.5 (simulation)
+  nominal: {kind: plant, parameters: thesis}   # exact model, d = 0
+  controller: !Nftsmc {a: [5.0], b: [0.2], k: [10.0], p: 5, q: 3, eps: 0.01, rho: 0.0, gamma: 0.0}
+sweep:
+  axes:
+    - {key: experiment.joint, values: [1, 2, 3, 4]}
+    - {key: experiment.omega, values: [0.6, 0.8, 1.0, 1.2]}
+  table:
+    name: "Table 5.4"
+    title: "NFTSMC, simulation: ours vs the thesis's simulation half"
+    metrics: [rmse_mrad, mean_effort_without_gravity_Nm, steady_rmse_mrad, max_abs_torque_Nm, settling_time_s]

@@ -1,0 +1,18 @@
+description: "Table 5.6: combined motion of the 4 joints with NFTSMC at omega = 1 rad/s (trajectories and torques)"
+chapter: 5
+duration: 5.236              # s: one full period of the fastest reference (2*pi/1.2); the thesis states none (notes)
+logging_period: 0.002        # s
+random_seed: 0
+simulator:
+  # Fixed-step RK2, 1 ms: with tight tolerances the sig(e_dot)^(1/3) term shrinks the step to ~40 us
+  # in the sliding phase; at 1 ms RMSE is within 0.05 % of the converged value (notes).
+  integration_scheme: runge_kutta2
+  max_step_size: 0.001
+  use_error_control: false
+  accuracy: 1.0e-4
+experiment: !WamTracking
+  motion: combined
+  omega: 1.0
+  control_period: 0.0        # continuous-time law, as the thesis's simulations
+  nominal: {kind: plant, parameters: thesis}
+  controller: !Nftsmc {a: [5.0], b: [0.2], k: [10.0], p: 5, q: 3, eps: 0.01, rho: 0.0, gamma: 0.0}

@@ -1,0 +1,260 @@
+"""Experiment family ``WamTracking``: WAM joint-space tracking (thesis 4.4.3 Table 4.3 and
+Figures 4.4-4.7; 5.6 Tables 5.4-5.6), one closed-loop run per scenario or sweep point.
+
+Metrics (scalar, for the moving joint in an individual-joint test, mean over the joints in a
+combined test): ``rmse_mrad`` and ``mean_effort_without_gravity_Nm`` (mean |τ - G|, the thesis's
+two figures), ``max_abs_torque_Nm``, ``settling_time_s`` (|e| enters and stays in
+``settling_band``), ``chattering_Nm_per_s`` (total variation of τ per second) and
+``steady_rmse_mrad`` (RMSE after the start-up transient, t ≥ 1 s, which does not depend on the run
+length as the whole-run RMSE does). The same per joint
+under ``*_per_joint``; the thesis's values as ``thesis_*`` where ``thesis_table`` names one.
+"""
+
+import dataclasses as dc
+
+import numpy as np
+
+from drake_smc import metrics as m
+from drake_smc.experiments.base import ExperimentResult, RunSettings, Table
+from drake_smc.simulation import simulate
+from drake_smc.validation import as_finite_vector, require_choice, require_in_range, require_positive
+from drake_smc.wam.parameters import PARAMETER_SET_NAMES
+from drake_smc.wam_control import thesis_data
+from drake_smc.wam_control.config import ControllerConfig, Nftsmc
+from drake_smc.wam_control.diagram import (
+    WamTrackingDiagramConfig,
+    make_wam_tracking_diagram,
+    read_logs,
+    set_initial_state,
+)
+from drake_smc.wam_control.nominal import NominalModelConfig
+
+MOTIONS = ("individual", "combined")
+# The start-up transient (e(0) = 0 but ė(0) = -A ω) is over well before this time, s.
+STEADY_START_S = 1.0
+
+
+@dc.dataclass
+class WamTracking:
+    """One WAM tracking run. Units: rad, rad/s, s, N·m."""
+
+    controller: ControllerConfig = dc.field(default_factory=Nftsmc)
+    motion: str = "individual"  # "individual" (one joint moves, the others are held) | "combined"
+    joint: int = 1  # the moving joint of an individual test, 1..4
+    omega: float = 1.0  # ω of θ_i = θ_i0 + A_i sin(ω t), rad/s
+    chapter: int = 4  # which thesis set-up supplies the defaults (initial positions, amplitudes)
+    # A_i per joint, rad. Default: the thesis's for the chapter/motion (4.4.3, 5.6).
+    amplitudes: list[float] | None = None
+    # q(0) = θ_0, rad. Default: the thesis's list for the joint (4.4.3 / 5.6) or the combined test.
+    initial_positions: list[float] | None = None
+    initial_position_error: list[float] = dc.field(default_factory=lambda: [0.0] * 4)  # added to q(0)
+    # False: start at rest (q̇(0) = 0, so ė(0) = -A ω: a reaching phase first). True: start on the
+    # law's sliding surface (S(0) = 0), so only the sliding phase is timed, as in the analysis of 5.3.
+    start_on_surface: bool = False
+    plant_parameters: str = "thesis"  # the simulated arm's parameter set
+    nominal: NominalModelConfig = dc.field(default_factory=NominalModelConfig)
+    joint_damping: list[float] | None = None  # simulated plant only, N·m·s/rad
+    joint_friction: list[float] | None = None  # simulated plant only, Coulomb N·m
+    control_period: float = 0.0  # 0 = continuous-time law; 0.002 = 500 Hz + zero-order hold
+    use_inverse_dynamics: bool = True  # τ from Drake's InverseDynamics (plant nominal only)
+    settling_band: float = 1.0e-3  # rad, for settling_time_s
+    thesis_table: str = ""  # "", "4.3", "5.4_simulation", "5.4_experiment"
+    # Make the figure only for these ω (rad/s), e.g. [0.8] for Table 4.4, [1.0] for Table 5.5;
+    # None = always. Figures cost more than a run, so sweeps plot what the thesis plots.
+    plot_omegas: list[float] | None = None
+
+    def validate(self) -> None:
+        require_choice("motion", self.motion, MOTIONS)
+        if self.joint not in (1, 2, 3, 4):
+            raise ValueError(f"joint must be one of 1, 2, 3, 4, got {self.joint}")
+        if self.chapter not in (4, 5):
+            raise ValueError(f"chapter must be 4 or 5 (the thesis set-up to use), got {self.chapter}")
+        require_positive("omega (rad/s)", self.omega)
+        for key in ("amplitudes", "initial_positions", "joint_damping", "joint_friction"):
+            if getattr(self, key) is not None:
+                as_finite_vector(key, getattr(self, key), 4)
+        as_finite_vector("initial_position_error", self.initial_position_error, 4)
+        for key in ("joint_damping", "joint_friction"):
+            if getattr(self, key) is not None:
+                require_positive(key, getattr(self, key), allow_zero=True)
+        require_choice("plant_parameters", self.plant_parameters, PARAMETER_SET_NAMES)
+        self.nominal.validate()
+        require_in_range("control_period (s)", self.control_period, 0.0, 0.1, closed="[]")
+        require_positive("settling_band (rad)", self.settling_band)
+        require_choice("thesis_table", self.thesis_table, thesis_data.THESIS_TABLES)
+        # Build the controller once without a model: checks the gains (ValueError on bad ones).
+        self.controller.make(None, 4)
+
+    # -- set-up -------------------------------------------------------------------------------
+    def initial_q(self) -> np.ndarray:
+        if self.initial_positions is not None:
+            return np.asarray(self.initial_positions, dtype=float)
+        if self.motion == "combined":
+            return np.array(thesis_data.COMBINED_INITIAL_POSITIONS)
+        return np.array(thesis_data.INITIAL_POSITIONS[self.chapter][self.joint])
+
+    def initial_qd(self, q0: np.ndarray) -> np.ndarray:
+        """q̇(0): rest, or on the sliding surface (q̇(0) = q̇_d(0) + ė with S(e, ė) = 0)."""
+        if not self.start_on_surface:
+            return np.zeros(4)
+        qd_d0 = self.reference_amplitudes() * self.omega  # d/dt of θ0 + A sin(ωt) at t = 0
+        return qd_d0 + self.controller.surface_velocity_error(q0 - self.initial_q())
+
+    def reference_amplitudes(self) -> np.ndarray:
+        if self.motion == "combined":
+            amps = thesis_data.COMBINED_AMPLITUDES if self.amplitudes is None else self.amplitudes
+            return np.asarray(amps, dtype=float)
+        table = thesis_data.INDIVIDUAL_AMPLITUDES[self.chapter] if self.amplitudes is None else self.amplitudes
+        out = np.zeros(4)
+        out[self.joint - 1] = table[self.joint - 1]  # the other joints are held at θ_0
+        return out
+
+    def diagram_config(self, logging_period: float) -> WamTrackingDiagramConfig:
+        opt = lambda v: None if v is None else np.asarray(v, dtype=float)  # noqa: E731
+        return WamTrackingDiagramConfig(
+            controller=self.controller,
+            offsets=self.initial_q(),
+            amplitudes=self.reference_amplitudes(),
+            omega=np.full(4, float(self.omega)),
+            plant_parameters=self.plant_parameters,
+            nominal=self.nominal,
+            joint_damping=opt(self.joint_damping),
+            joint_friction=opt(self.joint_friction),
+            control_period=self.control_period,
+            use_inverse_dynamics=self.use_inverse_dynamics,
+            logging_period=logging_period,
+        )
+
+    # -- run ----------------------------------------------------------------------------------
+    def run(self, settings: RunSettings) -> ExperimentResult:
+        self.validate()
+        diagram, handles = make_wam_tracking_diagram(self.diagram_config(settings.logging_period))
+        context = diagram.CreateDefaultContext()
+        q0 = self.initial_q() + np.asarray(self.initial_position_error, dtype=float)
+        set_initial_state(diagram, handles, context, q0, self.initial_qd(q0))
+        outcome = simulate(diagram, settings.duration, settings.simulator, context=context)
+        logs = read_logs(handles, outcome.context)
+        per_joint = tracking_metrics(logs, self.settling_band)
+        label = self.controller.label()
+        joints = [self.joint - 1] if self.motion == "individual" else [0, 1, 2, 3]
+        metrics: dict = {
+            "controller": label,
+            "motion": self.motion,
+            "joint": self.joint if self.motion == "individual" else "all",
+            "omega_rad_per_s": float(self.omega),
+            "duration_s": float(settings.duration),
+            "wall_time_s": outcome.wall_time,
+            "realtime_factor": outcome.realtime_factor,
+        }
+        for key, values in per_joint.items():
+            metrics[key] = float(np.mean(values[joints]))
+            metrics[f"{key}_per_joint"] = values.tolist()
+        thesis = thesis_data.thesis_values(self.thesis_table, label, self.omega)
+        if thesis is not None:
+            for key, values in thesis.items():
+                metrics[f"thesis_{key}_per_joint"] = list(values)
+                if self.motion == "individual":
+                    metrics[f"thesis_{key}"] = float(values[self.joint - 1])
+        figures = {}
+        if self.plot_omegas is None or any(abs(w - self.omega) < 1e-9 for w in self.plot_omegas):
+            figures["tracking"] = tracking_figure(logs, self._title(label), joints)
+        return ExperimentResult(
+            metrics=metrics,
+            tables=[self._table(per_joint, thesis, label, settings.duration)],
+            logs=logs,
+            figures=figures,
+            diagram=diagram,
+        )
+
+    def _title(self, label: str) -> str:
+        what = f"joint {self.joint}" if self.motion == "individual" else "combined motion"
+        return f"{label}, {what}, ω = {self.omega:g} rad/s"
+
+    def _table(self, per_joint: dict, thesis: dict | None, label: str, duration: float) -> Table:
+        """Per joint: ours, and the thesis's beside it where it has the number."""
+        columns = ["joint", "RMSE (mrad) ours"] + (["RMSE (mrad) thesis"] if thesis else [])
+        columns += [f"RMSE after {STEADY_START_S:g} s (mrad)", "mean |τ - G| (N·m) ours"]
+        columns += ["mean |τ - G| (N·m) thesis"] if thesis else []
+        columns += [
+            "max |τ| (N·m)",
+            f"settling into {self.settling_band * 1e3:g} mrad (s)",
+            "chattering TV(τ) (N·m/s)",
+        ]
+        rows = []
+        for j in range(4):
+            moving = self.motion == "combined" or j == self.joint - 1
+            row = [f"{j + 1}" + ("" if moving else " (held)"), per_joint["rmse_mrad"][j]]
+            row += [thesis["rmse_mrad"][j] if moving else "n/a"] if thesis else []
+            row += [per_joint["steady_rmse_mrad"][j], per_joint["mean_effort_without_gravity_Nm"][j]]
+            row += [thesis["mean_effort_without_gravity_Nm"][j] if moving else "n/a"] if thesis else []
+            row += [
+                per_joint["max_abs_torque_Nm"][j],
+                per_joint["settling_time_s"][j],
+                per_joint["chattering_Nm_per_s"][j],
+            ]
+            rows.append(row)
+        return Table(
+            name=_table_name(self.thesis_table, self.motion),
+            title=self._title(label),
+            columns=columns,
+            rows=rows,
+            notes=f"Run length {duration:g} s (the thesis does not state its own). τ - G is the "
+            "controller's torque without the nominal gravity term (the WAM compensates gravity itself).",
+        )
+
+
+def _table_name(thesis_table: str, motion: str) -> str:
+    if thesis_table.startswith("5.4"):
+        return "Table 5.4"
+    if thesis_table == "4.3":
+        return "Table 4.3"
+    return "Figures 4.4-4.7" if motion == "combined" else "WAM tracking"
+
+
+def tracking_metrics(logs: dict[str, np.ndarray], settling_band: float) -> dict[str, np.ndarray]:
+    """Per-joint metrics of a run from its logs (see the module docstring)."""
+    t = logs["t"]
+    e = logs["state"][:4] - logs["reference"][:4]
+    tau = logs["actuation"]
+    return {
+        "rmse_mrad": m.rmse(t, e) * 1e3,
+        "steady_rmse_mrad": _rmse_after(t, e, STEADY_START_S) * 1e3,
+        "mean_effort_without_gravity_Nm": m.mean_abs(t, logs["effort_without_gravity"]),
+        "max_abs_torque_Nm": np.max(np.abs(tau), axis=1),
+        "settling_time_s": m.settling_time(t, e, settling_band),
+        "chattering_Nm_per_s": m.total_variation_rate(t, tau),
+    }
+
+
+def _rmse_after(t: np.ndarray, e: np.ndarray, start: float) -> np.ndarray:
+    keep = t >= start
+    if np.count_nonzero(keep) < 2:
+        return np.full(e.shape[0], np.nan)
+    return m.rmse(t[keep], e[:, keep])
+
+
+def tracking_figure(logs: dict[str, np.ndarray], title: str, joints: list[int], max_points: int = 1500):
+    """Trajectory vs reference, error, τ - G; one column per moving joint."""
+    from matplotlib.figure import Figure
+
+    t = logs["t"]
+    step = max(1, t.size // max_points)
+    t = t[::step]
+    q, q_d = logs["state"][:4, ::step], logs["reference"][:4, ::step]
+    effort = logs["effort_without_gravity"][:, ::step]
+    fig = Figure(figsize=(3.2 * len(joints) + 0.8, 7.0))
+    axes = fig.subplots(3, len(joints), squeeze=False, sharex=True)
+    fig.subplots_adjust(left=0.1 + 0.1 / len(joints), right=0.97, top=0.91, bottom=0.07, hspace=0.12, wspace=0.3)
+    for col, j in enumerate(joints):
+        axes[0, col].plot(t, q_d[j], "k--", lw=1.0, label="reference")
+        axes[0, col].plot(t, q[j], lw=1.0, label="joint")
+        axes[0, col].set_title(f"joint {j + 1}")
+        axes[1, col].plot(t, (q[j] - q_d[j]) * 1e3, lw=1.0)
+        axes[2, col].plot(t, effort[j], lw=1.0)
+        axes[2, col].set_xlabel("time (s)")
+    axes[0, 0].set_ylabel("θ (rad)")
+    axes[0, 0].legend(fontsize="small")
+    axes[1, 0].set_ylabel("error e (mrad)")
+    axes[2, 0].set_ylabel("τ - G (N·m)")
+    fig.suptitle(title)
+    return fig
