@@ -4,8 +4,6 @@ U = U_eq - k sgn(s) (3.3.7)-(3.3.8), U_eq of (3.3.6) with θ̂, θ̂̇ = γ (s_1
 The discontinuous sgn makes the control chatter (Fig. 3.9); it is the baseline the AFSMC removes.
 """
 
-from __future__ import annotations
-
 import dataclasses as dc
 
 from drake_smc.microrobot.controller_base import MicroRobotController
@@ -17,8 +15,10 @@ from drake_smc.validation import as_finite_vector, require_positive
 @dc.dataclass
 class AdaptiveSmcConfig:
     surface_slope: list[float] = dc.field(default_factory=lambda: [15.0, 15.0])  # λ, 1/s
-    hitting_gain: list[float] = dc.field(default_factory=lambda: [5.0, 5.0])  # k_1, k_2 (Table 3.1), m/s²
-    gamma: float = 2000.0  # γ, same units and value as AfsmcConfig.gamma
+    hitting_gain: list[float] = dc.field(
+        default_factory=lambda: [5.0, 5.0]
+    )  # k_1, k_2 (Table 3.1), m/s²
+    gamma: float = 10.0  # γ, same units as AfsmcConfig.gamma (ours; see the notes)
 
     def validate(self) -> None:
         require_positive("surface_slope", as_finite_vector("surface_slope", self.surface_slope, 2))
@@ -29,7 +29,12 @@ class AdaptiveSmcConfig:
 class AdaptiveSmc(MicroRobotController):
     """Continuous state (θ̂). Extra output ``sliding_surface`` (s_1, s_2)."""
 
-    def __init__(self, model: MicroRobotModel, config: AdaptiveSmcConfig | None = None, theta_initial: float | None = None):
+    def __init__(
+        self,
+        model: MicroRobotModel,
+        config: AdaptiveSmcConfig | None = None,
+        theta_initial: float | None = None,
+    ):
         cfg = config or AdaptiveSmcConfig()
         cfg.validate()
         th0 = model.theta if theta_initial is None else float(theta_initial)
@@ -58,5 +63,7 @@ class AdaptiveSmc(MicroRobotController):
         return [self._gamma * (s1 * g2 + s2 * g4)]
 
     def CalcSlidingSurface(self, context, output):
-        s1, s2, _, _ = self._surfaces(self._xh.Eval(context).tolist(), self._xd.Eval(context).tolist())
+        s1, s2, _, _ = self._surfaces(
+            self._xh.Eval(context).tolist(), self._xd.Eval(context).tolist()
+        )
         output.SetFromVector([s1, s2])

@@ -11,8 +11,6 @@ Per axis i (i = 1: x, i = 2: z), with s_i = ė_i + λ_i e_i (3.3.1):
   shared by both axes (the Lyapunov function V_1 + V_2 has one θ̃²/(2γ) term).
 """
 
-from __future__ import annotations
-
 import dataclasses as dc
 
 import numpy as np
@@ -53,7 +51,9 @@ class AfsmcConfig:
     gamma: float = 2000.0  # γ of (3.3.11), s⁴/m² (ours; Table 3.1's 1e13 is in unstated units)
     s_a: float = 0.001  # S_a, m/s
     s_b: float = -0.001  # S_b, m/s
-    fuzzy_initial: list[float] = dc.field(default_factory=lambda: [150.0, 150.0])  # r̂_1(0), r̂_2(0), m/s²
+    fuzzy_initial: list[float] = dc.field(
+        default_factory=lambda: [150.0, 150.0]
+    )  # r̂_1(0), r̂_2(0), m/s²
 
     def validate(self) -> None:
         lam = as_finite_vector("surface_slope", self.surface_slope, 2)
@@ -70,7 +70,12 @@ class AdaptiveFuzzySmc(MicroRobotController):
     """AFSMC (3.3.16) with adaptive r̂ (3.3.28) and θ̂ (3.3.11). Continuous state (r̂_1, r̂_2, θ̂).
     Extra output ``sliding_surface`` (s_1, s_2)."""
 
-    def __init__(self, model: MicroRobotModel, config: AfsmcConfig | None = None, theta_initial: float | None = None):
+    def __init__(
+        self,
+        model: MicroRobotModel,
+        config: AfsmcConfig | None = None,
+        theta_initial: float | None = None,
+    ):
         cfg = config or AfsmcConfig()
         cfg.validate()
         th0 = model.theta if theta_initial is None else float(theta_initial)
@@ -105,5 +110,7 @@ class AdaptiveFuzzySmc(MicroRobotController):
         ]
 
     def CalcSlidingSurface(self, context, output):
-        s1, s2, _, _ = self._surfaces(self._xh.Eval(context).tolist(), self._xd.Eval(context).tolist())
+        s1, s2, _, _ = self._surfaces(
+            self._xh.Eval(context).tolist(), self._xd.Eval(context).tolist()
+        )
         output.SetFromVector([s1, s2])

@@ -9,8 +9,6 @@ Derived for model (3.2.2) in docs/adaptive_backstepping.md. Per axis (x shown):
 V = ½ Σ (e_1² + e_2²) + θ̃²/(2γ) gives V̇ = -Σ (k_1 e_1² + k_2 e_2²) + Σ e_2 D (no robust term).
 """
 
-from __future__ import annotations
-
 import dataclasses as dc
 
 from drake_smc.microrobot.controller_base import MicroRobotController
@@ -22,7 +20,7 @@ from drake_smc.validation import require_positive
 class AdaptiveBacksteppingConfig:
     k1: float = 20.0  # 1/s (section 3.4)
     k2: float = 20.0  # 1/s
-    gamma: float = 2000.0  # same units and value as AfsmcConfig.gamma
+    gamma: float = 10.0  # γ, same units as AfsmcConfig.gamma (ours; see the notes)
 
     def validate(self) -> None:
         require_positive("k1", self.k1)
@@ -35,7 +33,10 @@ class AdaptiveBackstepping(MicroRobotController):
     errors, the counterpart of the SMC's sliding surfaces)."""
 
     def __init__(
-        self, model: MicroRobotModel, config: AdaptiveBacksteppingConfig | None = None, theta_initial: float | None = None
+        self,
+        model: MicroRobotModel,
+        config: AdaptiveBacksteppingConfig | None = None,
+        theta_initial: float | None = None,
     ):
         cfg = config or AdaptiveBacksteppingConfig()
         cfg.validate()
@@ -64,5 +65,7 @@ class AdaptiveBackstepping(MicroRobotController):
         return [self._gamma * (z2 * g2 + z4 * g4)]
 
     def CalcBacksteppingError(self, context, output):
-        _, _, z2, _, _, z4 = self._z2(self._xh.Eval(context).tolist(), self._xd.Eval(context).tolist())
+        _, _, z2, _, _, z4 = self._z2(
+            self._xh.Eval(context).tolist(), self._xd.Eval(context).tolist()
+        )
         output.SetFromVector([z2, z4])

@@ -31,7 +31,9 @@ class MicroRobotController(LeafSystem):
         self._ad = self.DeclareVectorInputPort("desired_acceleration", 2)
         n = len(adaptive_initial)
         self._theta_i = n - 1
-        self._index = self.DeclareContinuousState(BasicVector(np.asarray(adaptive_initial, float)), 0, 0, n)
+        self._index = self.DeclareContinuousState(
+            BasicVector(np.asarray(adaptive_initial, float)), 0, 0, n
+        )
         state_only = {self.all_state_ticket()}
         self.DeclareVectorOutputPort("magnetic_gradient", 2, self.CalcMagneticGradient)
         self.DeclareVectorOutputPort(

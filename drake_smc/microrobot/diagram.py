@@ -5,8 +5,6 @@ loggers (``VectorLogSink``) of the plant state, the estimate, the reference, the
 applied gradients, the adaptive states and the forces.
 """
 
-from __future__ import annotations
-
 import dataclasses as dc
 from typing import Any
 
@@ -23,10 +21,19 @@ from drake_smc.microrobot.observer import HighGainObserver
 from drake_smc.microrobot.parameters import MicroRobotParameters
 from drake_smc.microrobot.plant import MicroRobotPlant
 from drake_smc.microrobot.reference import CentrelineReference, reference_trajectory
-from drake_smc.validation import as_finite_vector, require_choice, require_in_range, require_positive
+from drake_smc.validation import (
+    as_finite_vector,
+    require_choice,
+    require_in_range,
+    require_positive,
+)
 
 ControllerConfig = AfsmcConfig | AdaptiveSmcConfig | AdaptiveBacksteppingConfig
-CONTROLLER_NAMES = {"afsmc": AfsmcConfig, "adaptive_smc": AdaptiveSmcConfig, "backstepping": AdaptiveBacksteppingConfig}
+CONTROLLER_NAMES = {
+    "afsmc": AfsmcConfig,
+    "adaptive_smc": AdaptiveSmcConfig,
+    "backstepping": AdaptiveBacksteppingConfig,
+}
 FEEDBACK_MODES = ("observer", "true_state")
 
 
@@ -36,7 +43,9 @@ def controller_config(spec: str | ControllerConfig) -> ControllerConfig:
         require_choice("controller", spec, CONTROLLER_NAMES)
         return CONTROLLER_NAMES[spec]()
     if not isinstance(spec, AfsmcConfig | AdaptiveSmcConfig | AdaptiveBacksteppingConfig):
-        raise ValueError(f"controller: expected one of {sorted(CONTROLLER_NAMES)} or a controller config, got {spec!r}")
+        raise ValueError(
+            f"controller: expected one of {sorted(CONTROLLER_NAMES)} or a controller config, got {spec!r}"
+        )
     return spec
 
 
@@ -90,7 +99,9 @@ def make_controller(model: MicroRobotModel, spec, theta_initial: float):
     return AdaptiveBackstepping(model, cfg, theta_initial)
 
 
-def make_micro_robot_diagram(config: MicroRobotDiagramConfig | None = None) -> tuple[Diagram, dict[str, Any]]:
+def make_micro_robot_diagram(
+    config: MicroRobotDiagramConfig | None = None,
+) -> tuple[Diagram, dict[str, Any]]:
     cfg = config or MicroRobotDiagramConfig()
     cfg.validate()
     builder = DiagramBuilder()
@@ -101,14 +112,21 @@ def make_micro_robot_diagram(config: MicroRobotDiagramConfig | None = None) -> t
     # separate model instances: each keeps its own per-time cache
     ctrl_model = model  # shared: plant, controller and observer reuse its per-time cache
     theta0 = 1.0 / ((1.0 + cfg.permittivity_initial_error) * cfg.params.relative_permittivity)
-    controller = builder.AddNamedSystem("controller", make_controller(ctrl_model, cfg.controller, theta0))
+    controller = builder.AddNamedSystem(
+        "controller", make_controller(ctrl_model, cfg.controller, theta0)
+    )
     traj = reference_trajectory(model, cfg.reference, cfg.duration)
     source = builder.AddNamedSystem("reference", TrajectorySource(traj, output_derivative_order=2))
     demux = builder.AddNamedSystem("reference_split", Demultiplexer([4, 2]))
     builder.Connect(source.get_output_port(), demux.get_input_port())
     builder.Connect(demux.get_output_port(0), controller.GetInputPort("desired_state"))
     builder.Connect(demux.get_output_port(1), controller.GetInputPort("desired_acceleration"))
-    applied = add_gradient_limit(builder, controller.GetOutputPort("magnetic_gradient"), cfg.gradient_limit, cfg.gradient_bound)
+    applied = add_gradient_limit(
+        builder,
+        controller.GetOutputPort("magnetic_gradient"),
+        cfg.gradient_limit,
+        cfg.gradient_bound,
+    )
     builder.Connect(applied, plant.get_magnetic_gradient_input_port())
     if cfg.disturbance:
         a, w = cfg.disturbance_amplitude, cfg.disturbance_frequency
@@ -119,31 +137,51 @@ def make_micro_robot_diagram(config: MicroRobotDiagramConfig | None = None) -> t
         oc = cfg.observer
         observer = builder.AddNamedSystem(
             "observer",
-            HighGainObserver(model, oc.gain, oc.coefficients, oc.initial_estimate,
-                             model_based=oc.model_based),
+            HighGainObserver(
+                model, oc.gain, oc.coefficients, oc.initial_estimate, model_based=oc.model_based
+            ),
         )
         builder.Connect(plant.GetOutputPort("position"), observer.GetInputPort("position"))
         builder.Connect(applied, observer.GetInputPort("magnetic_gradient"))
-        builder.Connect(controller.GetOutputPort("parameter_estimate"), observer.GetInputPort("parameter_estimate"))
-        builder.Connect(observer.GetOutputPort("estimated_state"), controller.GetInputPort("estimated_state"))
+        builder.Connect(
+            controller.GetOutputPort("parameter_estimate"),
+            observer.GetInputPort("parameter_estimate"),
+        )
+        builder.Connect(
+            observer.GetOutputPort("estimated_state"), controller.GetInputPort("estimated_state")
+        )
     else:
         builder.Connect(plant.GetOutputPort("state"), controller.GetInputPort("estimated_state"))
     period = cfg.logging_period
     loggers = {
         "state": LogVectorOutput(plant.GetOutputPort("state"), builder, period),
         "reference": LogVectorOutput(source.get_output_port(), builder, period),
-        "commanded_gradient": LogVectorOutput(controller.GetOutputPort("magnetic_gradient"), builder, period),
+        "commanded_gradient": LogVectorOutput(
+            controller.GetOutputPort("magnetic_gradient"), builder, period
+        ),
         "applied_gradient": LogVectorOutput(applied, builder, period),
-        "adaptive_state": LogVectorOutput(controller.GetOutputPort("adaptive_state"), builder, period),
+        "adaptive_state": LogVectorOutput(
+            controller.GetOutputPort("adaptive_state"), builder, period
+        ),
     }
     if observer is not None:
-        loggers["estimated_state"] = LogVectorOutput(observer.GetOutputPort("estimated_state"), builder, period)
+        loggers["estimated_state"] = LogVectorOutput(
+            observer.GetOutputPort("estimated_state"), builder, period
+        )
     if controller.HasOutputPort("sliding_surface"):
-        loggers["sliding_surface"] = LogVectorOutput(controller.GetOutputPort("sliding_surface"), builder, period)
+        loggers["sliding_surface"] = LogVectorOutput(
+            controller.GetOutputPort("sliding_surface"), builder, period
+        )
     for name, logger in loggers.items():
         logger.set_name(f"log_{name}")
     diagram = builder.Build()
     diagram.set_name("micro_robot_closed_loop")
-    handles = {"plant": plant, "controller": controller, "observer": observer, "loggers": loggers,
-               "model": model, "trajectory": traj}
+    handles = {
+        "plant": plant,
+        "controller": controller,
+        "observer": observer,
+        "loggers": loggers,
+        "model": model,
+        "trajectory": traj,
+    }
     return diagram, handles

@@ -44,7 +44,10 @@ class GradientScaling(LeafSystem):
 
 
 def add_gradient_limit(
-    builder: DiagramBuilder, command: OutputPort, mode: str = "scaling", bound: float = MRI_GRADIENT_BOUND
+    builder: DiagramBuilder,
+    command: OutputPort,
+    mode: str = "scaling",
+    bound: float = MRI_GRADIENT_BOUND,
 ) -> OutputPort:
     """Insert the chosen limit after ``command`` and return the output port of the applied gradient."""
     require_choice("gradient_limit", mode, GRADIENT_LIMIT_MODES)
@@ -54,6 +57,8 @@ def add_gradient_limit(
     if mode == "scaling":
         limiter = builder.AddNamedSystem("gradient_limit", GradientScaling(bound))
     else:
-        limiter = builder.AddNamedSystem("gradient_limit", Saturation([-bound, -bound], [bound, bound]))
+        limiter = builder.AddNamedSystem(
+            "gradient_limit", Saturation([-bound, -bound], [bound, bound])
+        )
     builder.Connect(command, limiter.get_input_port(0))
     return limiter.get_output_port(0)

@@ -35,17 +35,24 @@ class MicroRobotModel:
         self.mass = p.mass
         self.theta = 1.0 / p.relative_permittivity  # the uncertain parameter θ = 1/ε (3.2.2)
         self.a = p.actuation_gain  # (m/s²)/(T/m)
-        self.weight_acc = -forces.apparent_weight(p.volume, p.density, p.blood_density, p.gravity) / self.mass
+        self.weight_acc = (
+            -forces.apparent_weight(p.volume, p.density, p.blood_density, p.gravity) / self.mass
+        )
         self.stiffness = float(
             forces.hertz_stiffness(
-                p.radius, p.robot_youngs_modulus, p.robot_poisson_ratio,
-                p.wall_youngs_modulus, p.wall_poisson_ratio,
+                p.radius,
+                p.robot_youngs_modulus,
+                p.robot_poisson_ratio,
+                p.wall_youngs_modulus,
+                p.wall_poisson_ratio,
             )
         )
         self.contact_acc = self.stiffness / self.mass  # (m/s²)/m^1.5
         self.charge = forces.hays_charge(p.radius)
         # F_eln = el_coeff / (ε (r+h)²) along n: el_coeff is θ-free (the g of 3.2.2 carries it)
-        self.el_coeff = float(forces.normalised_electrostatic_coefficient(p.radius, p.density, self.charge))
+        self.el_coeff = float(
+            forces.normalised_electrostatic_coefficient(p.radius, p.density, self.charge)
+        )
         self.vdw_coeff = p.hamaker_constant / (8.0 * math.pi * p.radius**2 * p.density)
         self.vdw_cutoff = p.vdw_cutoff
         self.D = p.vessel_diameter
@@ -69,6 +76,8 @@ class MicroRobotModel:
         self.c_re = 9.0 * self.rho_f / (4.0 * self.r * self.rho)
         self.c_sqrt = 2.0 * self.rho_f * self.r
         self._t_cache = (math.nan, 0.0, 0.0, 0.0, 0.0)
+        self._fg_key: tuple = ()
+        self._fg_val: tuple = ()
 
     def _time_terms(self, t: float) -> tuple[float, float, float, float, float]:
         """(t, D(t), pulse factor of v_f, η(D(t)), β(D(t))): plant, observer and controller are
@@ -128,10 +137,9 @@ class MicroRobotModel:
         wx, wz = vx - vf * c, vz - vf * s
         speed = math.sqrt(wx * wx + wz * wz)
         sqrt_re = math.sqrt(self.c_sqrt * speed / (beta * eta))
-        per_speed = (
-            self.c_stokes * eta / beta
-            + (self.c_quad + self.c_re / (1.0 + sqrt_re)) * speed / (beta * beta)
-        )
+        per_speed = self.c_stokes * eta / beta + (
+            self.c_quad + self.c_re / (1.0 + sqrt_re)
+        ) * speed / (beta * beta)
         return -per_speed * wx, -per_speed * wz, vf
 
     def wall_attraction(self, h: float) -> float:
@@ -167,7 +175,20 @@ class MicroRobotModel:
         vdw = self.wall_attraction(h1) - self.wall_attraction(h2)
         el = self.theta * self.electrostatic_gain(h1, h2)
         con = -self.contact(-h1, dmax1) + self.contact(-h2, dmax2)
-        return (dx, dz, self.weight_acc, con * s, -con * c, vdw * s, -vdw * c, el * s, -el * c, h1, h2, vf)
+        return (
+            dx,
+            dz,
+            self.weight_acc,
+            con * s,
+            -con * c,
+            vdw * s,
+            -vdw * c,
+            el * s,
+            -el * c,
+            h1,
+            h2,
+            vf,
+        )
 
     def acceleration(self, t, x, vx, z, vz, dmax1=0.0, dmax2=0.0) -> tuple[float, float]:
         """Total passive acceleration (no magnet, no disturbance), m/s²."""
@@ -176,13 +197,21 @@ class MicroRobotModel:
 
     def f_and_g(self, t, x, vx, z, vz) -> tuple[float, float, float, float]:
         """(f2, f4, g2, g4) of (3.2.2): f = drag + contact (loading branch) + vdW (+ W_a on z);
-        g = the electrostatic acceleration per unit θ = 1/ε, so that F_eln = g θ."""
+        g = the electrostatic acceleration per unit θ = 1/ε, so that F_eln = g θ.
+
+        The controller's output and the observer's derivative ask for it at the same (t, x̂) in
+        turn: the last result is kept."""
+        key = (t, x, vx, z, vz)
+        if key == self._fg_key:
+            return self._fg_val
         c, s, h1, h2, off, d_t = self.geometry(t, x, z)
         dx, dz, _ = self.drag(t, vx, vz, c, s, off, d_t)
         n = self.wall_attraction(h1) - self.wall_attraction(h2)
         n -= self.contact(-h1, 0.0) - self.contact(-h2, 0.0)
         g = self.electrostatic_gain(h1, h2)
-        return dx + n * s, dz + self.weight_acc - n * c, g * s, -g * c
+        self._fg_key = key
+        self._fg_val = (dx + n * s, dz + self.weight_acc - n * c, g * s, -g * c)
+        return self._fg_val
 
     def g_only(self, t, x, z) -> tuple[float, float]:
         """(g2, g4) of (3.2.2) alone (cheap: for the adaptation laws)."""

@@ -6,7 +6,7 @@ Structure of the thesis's reference [8] (Note after (3.3.33)), per axis i with m
     x̂̇_2 = f_2(x̂) + g_2(x̂) θ̂ + a u_1 + L² g_2 (x̂_1 - y_1)
 
 (and likewise x̂_3, x̂_4 with g_3, g_4). With Table 3.1's L = 800 and g = -20 the error poles are
-L·roots(s² + 20 s + 20) ≈ (-847, -15153) s⁻¹. ``model_based=False`` drops f, g θ̂ and a u (a plain
+L·roots(s² + 20 s + 20) ≈ (-845, -15155) s⁻¹. ``model_based=False`` drops f, g θ̂ and a u (a plain
 linear high-gain differentiator).
 """
 
@@ -35,7 +35,9 @@ class HighGainObserver(LeafSystem):
         require_positive("observer gain L", gain)
         g = as_finite_vector("observer coefficients (g1, g2, g3, g4)", coefficients, 4)
         if (g >= 0).any():
-            raise ValueError(f"observer coefficients must all be < 0 (Hurwitz error dynamics), got {g.tolist()}")
+            raise ValueError(
+                f"observer coefficients must all be < 0 (Hurwitz error dynamics), got {g.tolist()}"
+            )
         self.model = model
         self._k = (gain * g[0], gain**2 * g[1], gain * g[2], gain**2 * g[3])
         self._model_based = model_based

@@ -5,8 +5,6 @@ particles: its density is the mixture ``ρ = τ_m ρ_m + (1 - τ_m) ρ_poly`` of
 is the magnetic material's density of Table 3.3.
 """
 
-from __future__ import annotations
-
 import dataclasses as dc
 import math
 
@@ -88,7 +86,7 @@ class MicroRobotParameters:
     wall_effect_lambda: float = 0.29  # λ_0
     gravity: float = 9.81  # m/s²
 
-    def with_material(self, name: str) -> MicroRobotParameters:
+    def with_material(self, name: str) -> "MicroRobotParameters":
         """A copy with ρ_m and M of the Table 3.3 material ``name``."""
         m = material(name)
         return dc.replace(self, magnetic_density=m.density, magnetization=m.magnetization)
@@ -121,19 +119,37 @@ class MicroRobotParameters:
     def validate(self) -> None:
         """Reject non-physical sets with one ``ValueError`` naming the parameter."""
         for name in (
-            "plasma_viscosity", "blood_density", "relative_permittivity", "vessel_diameter",
-            "radius", "magnetic_density", "polymer_density", "magnetization",
-            "robot_youngs_modulus", "wall_youngs_modulus", "hamaker_constant", "vdw_cutoff",
-            "wall_effect_alpha", "wall_effect_lambda", "gravity", "flow_angular_frequency",
+            "plasma_viscosity",
+            "blood_density",
+            "relative_permittivity",
+            "vessel_diameter",
+            "radius",
+            "magnetic_density",
+            "polymer_density",
+            "magnetization",
+            "robot_youngs_modulus",
+            "wall_youngs_modulus",
+            "hamaker_constant",
+            "vdw_cutoff",
+            "wall_effect_alpha",
+            "wall_effect_lambda",
+            "gravity",
+            "flow_angular_frequency",
             "centreline_wavelength",
         ):
             require_positive(name, getattr(self, name))
-        for name in ("flow_speed", "flow_pulse_amplitude", "permanent_deformation",
-                     "centreline_amplitude"):
+        for name in (
+            "flow_speed",
+            "flow_pulse_amplitude",
+            "permanent_deformation",
+            "centreline_amplitude",
+        ):
             require_positive(name, getattr(self, name), allow_zero=True)
         require_in_range("hematocrit", self.hematocrit, 0.0, 1.0, closed="[)")
         require_in_range("ferromagnetic_ratio", self.ferromagnetic_ratio, 0.0, 1.0, closed="(]")
-        require_in_range("diameter_pulse_amplitude", self.diameter_pulse_amplitude, 0.0, 1.0, closed="[)")
+        require_in_range(
+            "diameter_pulse_amplitude", self.diameter_pulse_amplitude, 0.0, 1.0, closed="[)"
+        )
         require_in_range("robot_poisson_ratio", self.robot_poisson_ratio, -1.0, 0.5, closed="(]")
         require_in_range("wall_poisson_ratio", self.wall_poisson_ratio, -1.0, 0.5, closed="(]")
         require_in_range("unloading_exponent", self.unloading_exponent, 1.5, 2.5)
@@ -147,4 +163,6 @@ class MicroRobotParameters:
                 f"{1e6 * self.minimum_diameter:.4g} µm"
             )
         if self.vessel_diameter * 1e6 <= 1.1:
-            raise ValueError("vessel_diameter must exceed 1.1 µm (the viscosity law (2.2.6) is singular there)")
+            raise ValueError(
+                "vessel_diameter must exceed 1.1 µm (the viscosity law (2.2.6) is singular there)"
+            )

@@ -5,8 +5,6 @@ x_d(t) = x_0 + v t and z_d(t) = z_c(x_d(t)) + offset, with z_c the nominal centr
 :class:`~drake_smc.microrobot.model.MicroRobotModel` (mildly curved: lower wall A sin(2π x/Λ)).
 """
 
-from __future__ import annotations
-
 import dataclasses as dc
 
 import numpy as np
@@ -40,10 +38,14 @@ def reference_samples(model: MicroRobotModel, ref: CentrelineReference, t) -> np
     return np.vstack([x, z, v, dz, np.zeros_like(t), ddz])
 
 
-def reference_trajectory(model: MicroRobotModel, ref: CentrelineReference, duration: float) -> PiecewisePolynomial:
+def reference_trajectory(
+    model: MicroRobotModel, ref: CentrelineReference, duration: float
+) -> PiecewisePolynomial:
     """C² cubic spline of (x_d, z_d) through exact samples every 5 ms, end slopes exact."""
     ref.validate()
     n = max(int(np.ceil(duration / 0.005)), 4) + 1
     t = np.linspace(0.0, max(duration, 0.02) * 1.001, n)
     y = reference_samples(model, ref, t)
-    return PiecewisePolynomial.CubicWithContinuousSecondDerivatives(t, y[:2], y[2:4, :1], y[2:4, -1:])
+    return PiecewisePolynomial.CubicWithContinuousSecondDerivatives(
+        t, y[:2], y[2:4, :1], y[2:4, -1:]
+    )

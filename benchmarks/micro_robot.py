@@ -1,0 +1,160 @@
+"""Wall time of a 5 s AFSMC closed loop (plant + high-gain observer + AFSMC) in Drake vs a plain
+numpy/scipy implementation of the same loop, in the same process.
+
+Both use the same model code (drake_smc.microrobot.model, floats) so the comparison measures the
+integration framework: Drake's error-controlled implicit Euler (accuracy 1e-6) on the composed
+diagram of three Python LeafSystems vs scipy.integrate.solve_ivp (BDF and Radau, rtol = atol = 1e-6)
+on one right-hand-side function of the 11 stacked states. Table 3.1 data, Permendur, disturbance D,
+no gradient limit. Run:  PYTHONPATH=. python benchmarks/micro_robot.py [--duration 5]
+"""
+
+import argparse
+import math
+import time
+
+import numpy as np
+from pydrake.systems.analysis import SimulatorConfig
+from scipy.integrate import solve_ivp
+
+from drake_smc.microrobot.afsmc import AfsmcConfig
+from drake_smc.microrobot.diagram import MicroRobotDiagramConfig, make_micro_robot_diagram
+from drake_smc.microrobot.model import MicroRobotModel
+from drake_smc.simulation import simulate
+
+
+def drake_run(duration: float, accuracy: float, scheme: str, output_period: float):
+    cfg = MicroRobotDiagramConfig(
+        duration=duration, gradient_limit="none", contact_memory=False, logging_period=output_period
+    )
+    diagram, h = make_micro_robot_diagram(cfg)
+    out = simulate(
+        diagram,
+        duration,
+        SimulatorConfig(integration_scheme=scheme, accuracy=accuracy, max_step_size=0.05),
+        check_every_step=False,
+    )
+    st, ref = (
+        h["loggers"]["state"].FindLog(out.context),
+        h["loggers"]["reference"].FindLog(out.context),
+    )
+    e = np.vstack([st.data()[0] - ref.data()[0], st.data()[2] - ref.data()[1]])
+    integ = out.simulator.get_integrator()
+    theta = h["loggers"]["adaptive_state"].FindLog(out.context).data()[-1, -1]
+    return (
+        out.wall_time,
+        integ.get_num_derivative_evaluations(),
+        np.mean(np.abs(e), axis=1),
+        1 / theta,
+    )
+
+
+def numpy_closed_loop(cfg: MicroRobotDiagramConfig):
+    """f(t, y) of the stacked state y = (x, ẋ, z, ż, x̂, ẋ̂, ẑ, ż̂, r̂1, r̂2, θ̂): same equations as the
+    diagram (plant 3.2.1, observer, AFSMC 3.3.6/3.3.16/3.3.28/3.3.11, reference, D)."""
+    m = MicroRobotModel(cfg.params)
+    c: AfsmcConfig = cfg.controller
+    lam1, lam2 = c.surface_slope
+    ia, gam, sa, sb = 1.0 / c.alpha, c.gamma, c.s_a, c.s_b
+    L = cfg.observer.gain
+    g1, g2, g3, g4 = cfg.observer.coefficients
+    k1, k2, k3, k4 = L * g1, L * L * g2, L * g3, L * L * g4
+    v, x0, off = cfg.reference.speed, cfg.reference.start_x, cfg.reference.offset
+    amp, w = cfg.disturbance_amplitude, cfg.disturbance_frequency
+
+    def phi(s):
+        if s > 0.0:
+            return 1.0 if s >= sa else s / sa
+        return -1.0 if s <= sb else -s / sb
+
+    def rhs(t, y):
+        x1, x2, x3, x4, h1, h2, h3, h4, r1, r2, th = y.tolist()
+        xd = x0 + v * t
+        kx = m.kx * xd
+        zd = m.A * math.sin(kx) + 0.5 * m.D + off
+        dzd = m.A * m.kx * math.cos(kx) * v
+        ddzd = -m.A * m.kx * m.kx * math.sin(kx) * v * v
+        de1, de2 = h2 - v, h4 - dzd
+        s1, s2 = de1 + lam1 * (h1 - xd), de2 + lam2 * (h3 - zd)
+        f2, f4, gg2, gg4 = m.f_and_g(t, h1, h2, h3, h4)
+        p1, p2 = phi(s1), phi(s2)
+        u1 = -f2 - gg2 * th - lam1 * de1 - r1 * p1
+        u2 = -f4 - gg4 * th + ddzd - lam2 * de2 - r2 * p2
+        ax, az = m.acceleration(t, x1, x2, x3, x4)
+        e1, e3 = h1 - x1, h3 - x3
+        return [
+            x2,
+            ax + u1 + amp * math.sin(w * t),
+            x4,
+            az + u2 + amp * math.cos(w * t),
+            h2 + k1 * e1,
+            f2 + gg2 * th + u1 + k2 * e1,
+            h4 + k3 * e3,
+            f4 + gg4 * th + u2 + k4 * e3,
+            ia * s1 * p1,
+            ia * s2 * p2,
+            gam * (s1 * gg2 + s2 * gg4),
+        ], (xd, zd)
+
+    y0 = [
+        *cfg.initial_state,
+        *cfg.observer.initial_estimate,
+        *c.fuzzy_initial,
+        1.0 / ((1.0 + cfg.permittivity_initial_error) * cfg.params.relative_permittivity),
+    ]
+    return rhs, np.array(y0, dtype=float)
+
+
+def scipy_run(duration: float, tol: float, method: str, output_period: float):
+    cfg = MicroRobotDiagramConfig(duration=duration, gradient_limit="none")
+    rhs, y0 = numpy_closed_loop(cfg)
+    calls = [0]
+
+    def f(t, y):
+        calls[0] += 1
+        return rhs(t, y)[0]
+
+    t_eval = np.arange(0.0, duration + 1e-12, output_period)
+    start = time.perf_counter()
+    sol = solve_ivp(f, (0.0, duration), y0, method=method, rtol=tol, atol=tol, t_eval=t_eval)
+    wall = time.perf_counter() - start
+    ref = np.array([rhs(t, y0)[1] for t in sol.t]).T
+    e = np.vstack([sol.y[0] - ref[0], sol.y[2] - ref[1]])
+    return wall, calls[0], np.mean(np.abs(e), axis=1), 1 / sol.y[-1, -1], sol.status
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--duration", type=float, default=5.0)
+    ap.add_argument("--accuracy", type=float, default=1e-6)
+    ap.add_argument(
+        "--output-period", type=float, default=0.05, help="s between logged samples (both)"
+    )
+    args = ap.parse_args()
+    d, per = args.duration, args.output_period
+    walls = {}
+    for scheme in ("radau3", "implicit_euler"):
+        wall, n, err, eps = drake_run(d, args.accuracy, scheme, per)
+        walls[f"Drake {scheme}"] = wall
+        print(
+            f"Drake  {scheme:14s} accuracy={args.accuracy:g}: wall {wall:7.3f} s  realtime factor {d / wall:7.2f}  "
+            f"derivative evaluations {n:6d} ({1e6 * wall / n:6.1f} µs each)  mean|e| = ({1e6 * err[0]:.3f}, "
+            f"{1e6 * err[1]:.3f}) µm  ε̂ = {eps:.3f}"
+        )
+    for method in ("Radau", "BDF", "LSODA"):
+        sw, sn, serr, seps, status = scipy_run(d, args.accuracy, method, per)
+        walls[f"scipy {method}"] = sw
+        print(
+            f"scipy  {method:14s} rtol=atol={args.accuracy:g}: wall {sw:7.3f} s  realtime factor {d / sw:7.2f}  "
+            f"rhs evaluations {sn:6d} ({1e6 * sw / sn:6.1f} µs each)  mean|e| = ({1e6 * serr[0]:.3f}, "
+            f"{1e6 * serr[1]:.3f}) µm  ε̂ = {seps:.3f}  (status {status})"
+        )
+    best_drake = min(v for k, v in walls.items() if k.startswith("Drake"))
+    best_scipy = min(v for k, v in walls.items() if k.startswith("scipy"))
+    print(
+        f"best Drake / best scipy wall-time ratio: {best_drake / best_scipy:.2f} "
+        f"({'Drake faster' if best_drake < best_scipy else 'Drake SLOWER'})"
+    )
+
+
+if __name__ == "__main__":
+    main()

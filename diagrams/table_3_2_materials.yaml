@@ -1,0 +1,21 @@
+description: "Table 3.2: five materials x {adaptive backstepping, AFSMC}: mean tracking errors (µm) and gradients (mT/m), no gradient limit"
+chapter: 3
+duration: 5.0              # s: as the Figs 3.3-3.10 run; the means include the 0.5 s transient (notes)
+logging_period: 0.005
+random_seed: 0
+simulator:
+  integration_scheme: implicit_euler
+  accuracy: 1.0e-6
+  max_step_size: 0.01
+experiment: !MicroRobotTracking
+  disturbance: true
+  gradient_limit: none       # "no limits have been set on the control input" (section 3.4)
+  observer: true
+sweep:
+  axes:
+    - {key: experiment.material, values: [permendur, ndfeb35, alfenol, supermalloy, fe3o4]}
+    - {key: experiment.controller, values: [!AdaptiveBacksteppingConfig {}, !AfsmcConfig {}]}
+  table:
+    name: "Table 3.2"
+    title: "Comparison of adaptive backstepping and AFSMC for five materials (means over 5 s, disturbance D, no limit)"
+    metrics: [mean_error_x_um, mean_error_z_um, mean_gradient_x_mT_per_m, mean_gradient_z_mT_per_m, steady_mean_error_x_um, steady_mean_error_z_um, max_gradient_mT_per_m, permittivity_final]

@@ -1,0 +1,1 @@
+"""The MRI-guided ferromagnetic micro-robot of thesis chapters 2-3: model, plant, observer, controllers."""
