@@ -10,10 +10,15 @@ matched accuracy (whole-run RMSE of joint 1 within 1 % of the Drake run's):
 * ``pinocchio + scipy``: Pinocchio's ABA (plant) and RNEA (computed torque) from the same URDF,
   the same law, the same integrators (Pinocchio is a benchmark-only extra).
 
-Also: Drake with the thesis's Newton-Euler nominal in Python instead of Drake's InverseDynamics,
-and the per-call cost of the pieces. Timings are noisy: the machine is shared with other jobs.
+Also: Drake with the thesis's Newton-Euler nominal in Python instead of Drake's InverseDynamics;
+for the 500 Hz mode both ways of sampling the law (a ``ZeroOrderHold`` behind a continuous law, and
+the discrete controller), the same diagram with no Python at all (the floor), the plant alone, the
+cost of each piece per sample (monitor, diagnostic logs, the law), and the accuracy of the
+integrators (and of a discrete MultibodyPlant) against a tight-tolerance reference; and the
+per-call cost of the pieces. Timings are noisy (the machine is shared with other jobs): Drake runs
+are repeated (``--repeat``) and the best wall time is shown, with the process CPU time beside it.
 
-    PYTHONPATH=. python benchmarks/wam_tracking.py [--duration 20] [--skip-slow]
+    PYTHONPATH=. python benchmarks/wam_tracking.py [--duration 20] [--skip-slow] [--repeat 3]
 """
 
 import argparse
@@ -21,12 +26,17 @@ import math
 import time
 
 import numpy as np
-from pydrake.systems.analysis import SimulatorConfig
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
+from pydrake.systems.controllers import InverseDynamics
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, Saturation, ZeroOrderHold
 from scipy.integrate import solve_ivp
 
 from drake_smc.metrics import rmse
 from drake_smc.simulation import simulate
 from drake_smc.wam.newton_euler import NewtonEulerWam
+from drake_smc.wam.parameters import get_parameters
+from drake_smc.wam.plant import add_wam_plant, make_wam_plant
 from drake_smc.wam.urdf import wam_urdf_path
 from drake_smc.wam_control import laws
 from drake_smc.wam_control.config import Nftsmc
@@ -37,7 +47,7 @@ from drake_smc.wam_control.diagram import (
     set_initial_state,
 )
 from drake_smc.wam_control.nominal import NominalModelConfig
-from drake_smc.wam_control.references import sinusoid_reference
+from drake_smc.wam_control.references import make_sinusoid_reference, sinusoid_reference
 
 Q0 = np.array([0.0, -np.pi / 2, 0.0, np.pi])  # the thesis's joint-1 test
 AMPS = np.array([1.0, 0.0, 0.0, 0.0])
@@ -46,48 +56,102 @@ GAINS = dict(a=np.full(4, 5.0), b=np.full(4, 0.2), k=np.full(4, 10.0), p=5, q=3)
 EPS = 0.01
 LOG_DT = 1e-3
 CONTINUOUS = SimulatorConfig(integration_scheme="runge_kutta2", max_step_size=1e-3, use_error_control=False)
-SAMPLED = SimulatorConfig(integration_scheme="runge_kutta2", max_step_size=2e-3, use_error_control=False)
+SAMPLED_KW = dict(integration_scheme="runge_kutta2", max_step_size=2e-3, use_error_control=False)
+SAMPLED = SimulatorConfig(**SAMPLED_KW)
 # Loose error control: matches the whole-run RMSE to < 0.1 % but not the steady-state error (see notes).
 CONTINUOUS_EC = SimulatorConfig(integration_scheme="runge_kutta3", max_step_size=2e-2, accuracy=1e-2)
 
 
 def drake_run(
-    duration: float, control_period: float, config: SimulatorConfig, nominal: str = "plant", log_dt: float = LOG_DT
+    duration: float,
+    control_period: float,
+    config: SimulatorConfig,
+    nominal: str = "plant",
+    log_dt: float = LOG_DT,
+    *,
+    sampling: str = "discrete_controller",
+    log_diagnostics: bool = False,
+    check_every_step: bool = False,
+    repeat: int = 1,
 ):
-    cfg = WamTrackingDiagramConfig(
-        controller=Nftsmc(),
-        offsets=Q0,
-        amplitudes=AMPS,
-        omega=OMEGA,
-        nominal=NominalModelConfig(kind=nominal),
-        control_period=control_period,
-        logging_period=log_dt if control_period == 0 else control_period,
-        log_diagnostics=False,
-    )
-    diagram, handles = make_wam_tracking_diagram(cfg)
-    context = diagram.CreateDefaultContext()
-    set_initial_state(diagram, handles, context, Q0)
-    out = simulate(diagram, duration, config, context=context, check_every_step=False)
-    logs = read_logs(handles, out.context)
-    e = logs["state"][0] - logs["reference"][0]
-    it = out.simulator.get_integrator()
-    return out.wall_time, float(rmse(logs["t"], e)[0]), it.get_num_derivative_evaluations()
+    """Best of ``repeat`` runs: (wall s, RMSE of joint 1 rad, f-evals, CPU s of that run, logs)."""
+    best = None
+    for _ in range(repeat):
+        cfg = WamTrackingDiagramConfig(
+            controller=Nftsmc(),
+            offsets=Q0,
+            amplitudes=AMPS,
+            omega=OMEGA,
+            nominal=NominalModelConfig(kind=nominal),
+            control_period=control_period,
+            sampling=sampling,
+            logging_period=log_dt if control_period == 0 else control_period,
+            log_diagnostics=log_diagnostics,
+        )
+        diagram, handles = make_wam_tracking_diagram(cfg)
+        context = diagram.CreateDefaultContext()
+        set_initial_state(diagram, handles, context, Q0)
+        cpu = time.process_time()
+        out = simulate(diagram, duration, config, context=context, check_every_step=check_every_step)
+        cpu = time.process_time() - cpu
+        if best is None or out.wall_time < best[0]:
+            logs = read_logs(handles, out.context)
+            e = logs["state"][0] - logs["reference"][0]
+            nfev = out.simulator.get_integrator().get_num_derivative_evaluations()
+            best = (out.wall_time, float(rmse(logs["t"], e)[0]), nfev, cpu, logs)
+    return best
 
 
-_JOINT_GAINS = [(5.0, 1.0 / 0.2, 10.0, 5, 3, EPS, False)] * 4  # α, β = 1/B, K, p, q, ε, sgn?
+def drake_floor_run(duration: float, *, with_python_free_loop: bool = True, repeat: int = 1):
+    """The 500 Hz diagram with no Python at all: the law replaced by a constant commanded
+    acceleration (plant + InverseDynamics + ZOH + limits + reference + the 3 loggers), or
+    (``with_python_free_loop=False``) the plant alone with a constant torque. Best (wall, CPU) s."""
+    sampled = SimulatorConfig(**SAMPLED_KW)
+    best = None
+    for _ in range(repeat):
+        builder = DiagramBuilder()
+        plant, _ = add_wam_plant(builder, "thesis", 0.0)
+        if with_python_free_loop:
+            nominal = make_wam_plant("thesis", 0.0)
+            inv = builder.AddSystem(InverseDynamics(nominal))
+            accel = builder.AddSystem(ConstantVectorSource(np.array([0.1, 0.0, 0.0, 0.0])))
+            builder.Connect(plant.get_state_output_port(), inv.get_input_port_estimated_state())
+            builder.Connect(accel.get_output_port(), inv.get_input_port_desired_acceleration())
+            zoh = builder.AddSystem(ZeroOrderHold(2e-3, 4))
+            builder.Connect(inv.get_output_port_generalized_force(), zoh.get_input_port())
+            limits = np.asarray(get_parameters("thesis").torque_limits, dtype=float)
+            sat = builder.AddSystem(Saturation(-limits, limits))
+            builder.Connect(zoh.get_output_port(), sat.get_input_port())
+            builder.Connect(sat.get_output_port(), plant.get_actuation_input_port())
+            ref = builder.AddSystem(make_sinusoid_reference(Q0, AMPS, OMEGA))
+            for port in (plant.get_state_output_port(), sat.get_output_port(), ref.GetOutputPort("desired_state")):
+                LogVectorOutput(port, builder, 2e-3)
+        else:
+            src = builder.AddSystem(ConstantVectorSource(np.array([0.0, 10.0, 0.0, 0.5])))
+            builder.Connect(src.get_output_port(), plant.get_actuation_input_port())
+        diagram = builder.Build()
+        simulator = Simulator(diagram)
+        ApplySimulatorConfig(sampled, simulator)
+        plant.SetPositions(plant.GetMyMutableContextFromRoot(simulator.get_mutable_context()), Q0)
+        simulator.Initialize()
+        wall, cpu = time.perf_counter(), time.process_time()
+        simulator.AdvanceTo(duration)
+        wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+        if best is None or wall < best[0]:
+            best = (wall, cpu)
+    return best
+
+
+# The controllers' hot path (laws.nftsmc_joints_kernel): α, β = 1/B, K (+ργ = 0), p, q, ε.
+_KERNEL = laws.nftsmc_joints_kernel([5.0] * 4, [1.0 / 0.2] * 4, [10.0] * 4, 5, 3, EPS)
 
 
 def _law(x: np.ndarray, t: float) -> np.ndarray:
-    """The same law as the Drake controller's hot path (per-joint floats, laws.nftsmc_joint), with
-    the same reference (joint 1 moves: θ = θ0 + sin t) inlined."""
+    """The same law as the Drake controller's hot path, with the same reference (joint 1 moves:
+    θ = θ0 + sin t) inlined."""
     s, c = math.sin(t), math.cos(t)
-    xl = x.tolist()
-    qd = [Q0[0] + s, Q0[1], Q0[2], Q0[3]]
-    qd_dot = [c, 0.0, 0.0, 0.0]
-    qdd = [-s, 0.0, 0.0, 0.0]
-    return np.array(
-        [laws.nftsmc_joint(xl[i] - qd[i], xl[4 + i] - qd_dot[i], qdd[i], *_JOINT_GAINS[i])[0] for i in range(4)]
-    )
+    d = [Q0[0] + s, Q0[1], Q0[2], Q0[3], c, 0.0, 0.0, 0.0, -s, 0.0, 0.0, 0.0]
+    return np.array(_KERNEL(x.tolist(), d)[0])
 
 
 class NumpyPeer:
@@ -184,37 +248,146 @@ def _row(name: str, duration: float, wall: float, r: float, ref: float, nfev: in
 def per_call_costs() -> None:
     import timeit
 
+    from drake_smc.wam_control.controllers import NonsingularFastTerminalSmc
+
     x = np.concatenate([Q0 + 0.01, np.full(4, 0.1)])
+    d = np.concatenate([Q0, np.zeros(4), np.full(4, 0.3)])
+    xl, dl = x.tolist(), d.tolist()
+    gains = (5.0, 1.0 / 0.2, 10.0, 5, 3, EPS, False)
+    a4, b4, k4 = np.full(4, 5.0), np.full(4, 0.2), np.full(4, 10.0)
     ne, pp = NumpyPeer(), PinocchioPeer()
-    n = 2000
-    print("per-call cost (µs):")
+    ctrl = NonsingularFastTerminalSmc(a=5.0, b=0.2, k=10.0, num_joints=4, update_period=2e-3)
+    ctx = ctrl.CreateDefaultContext()
+    ctrl.GetInputPort("estimated_state").FixValue(ctx, x)
+    ctrl.GetInputPort("desired_state").FixValue(ctx, d)
+    values = ctrl.AllocateDiscreteVariables()
+    n = 5000
+    print("per-call cost (µs, best of 5):")
     for label, fn in [
-        ("NFTSMC law (numpy, incl. reference)", lambda: _law(x, 0.3)),
+        ("NFTSMC law, 4 joints: laws.nftsmc_joints_kernel", lambda: _KERNEL(xl, dl)),
+        (
+            "NFTSMC law, 4 joints: 4 × laws.nftsmc_joint",
+            lambda: [laws.nftsmc_joint(xl[i] - dl[i], xl[4 + i] - dl[4 + i], dl[8 + i], *gains) for i in range(4)],
+        ),
+        (
+            "NFTSMC law, 4 joints: numpy vector form",
+            lambda: laws.nftsmc_acceleration(x[:4] - d[:4], x[4:] - d[4:8], d[8:], a4, b4, k4, 5, 3, eps=EPS),
+        ),
+        ("discrete controller update (2 Evals, law, 3 stores)", lambda: ctrl._update(ctx, values)),
+        ("law + reference for the peers (numpy in/out)", lambda: _law(x, 0.3)),
         ("Newton-Euler inverse dynamics (Python)", lambda: ne.torque(x, x[4:])),
         ("Newton-Euler forward dynamics (Python)", lambda: ne.accel(x, x[4:])),
         ("pinocchio rnea", lambda: pp.torque(x, x[4:])),
         ("pinocchio aba", lambda: pp.accel(x, x[4:])),
     ]:
-        print(f"  {label:<44s} {timeit.timeit(fn, number=n) / n * 1e6:8.2f}")
+        print(f"  {label:<52s} {min(timeit.repeat(fn, number=n, repeat=5)) / n * 1e6:8.2f}")
+
+
+def sampled_integrator_study(duration: float) -> None:
+    """500 Hz mode: each scheme's error against a tight-tolerance reference of the same sampled loop
+    (τ is held, so the plant is smooth between samples and error control works there)."""
+    reference = SimulatorConfig(
+        integration_scheme="runge_kutta5", max_step_size=2e-3, use_error_control=True, accuracy=1e-10
+    )
+    _, r_ref, n_ref, c_ref, logs_ref = drake_run(duration, 2e-3, reference)
+    t = logs_ref["t"]
+    late = t >= 1.0
+
+    def steady(logs):
+        e = logs["state"][0, late] - logs["reference"][0, late]
+        return float(rmse(t[late], e[None, :])[0]) * 1e3
+
+    print(f"500 Hz mode, accuracy vs a tight reference (RK5, error control 1e-10: RMSE {r_ref * 1e3:.5f} mrad,")
+    print(f"  RMSE after 1 s {steady(logs_ref):.2e} mrad, {n_ref} f-evals, {c_ref:.2f} s CPU):")
+    rows = [
+        ("RK2 fixed 2 ms (the scenarios')", SAMPLED),
+        ("RK3 fixed 2 ms", SimulatorConfig(**{**SAMPLED_KW, "integration_scheme": "runge_kutta3"})),
+        (
+            "explicit Euler 2 ms (1 f-eval per sample)",
+            SimulatorConfig(**{**SAMPLED_KW, "integration_scheme": "explicit_euler"}),
+        ),
+        (
+            "semi-explicit Euler 2 ms (1 f-eval per sample)",
+            SimulatorConfig(**{**SAMPLED_KW, "integration_scheme": "semi_explicit_euler"}),
+        ),
+    ]
+    for label, config in rows:
+        _, r, nfev, cpu, logs = drake_run(duration, 2e-3, config)
+        dq = np.max(np.abs(logs["state"][:4] - logs_ref["state"][:4]))
+        print(
+            f"  {label:<48s} RMSE {r * 1e3:8.5f} mrad ({100 * (r - r_ref) / r_ref:+7.3f} %)  after 1 s "
+            f"{steady(logs):.2e} mrad  max|Δq| {dq:.1e} rad  f-evals {nfev:6d}  CPU {cpu:5.2f} s"
+        )
+    _, r, cpu, logs = discrete_plant_run(duration)
+    dq = np.max(np.abs(logs["state"][:4] - logs_ref["state"][:4]))
+    print(
+        f"  {'discrete MultibodyPlant 2 ms (TAMSI, law feeds it)':<48s} RMSE {r * 1e3:8.5f} mrad "
+        f"({100 * (r - r_ref) / r_ref:+7.3f} %)  after 1 s {steady(logs):.2e} mrad  max|Δq| {dq:.1e} rad  "
+        f"  (no integrator)  CPU {cpu:5.2f} s"
+    )
+
+
+def discrete_plant_run(duration: float):
+    """The 500 Hz loop on a discrete MultibodyPlant (time step 2 ms, TAMSI, the URDF's position
+    limits removed since the joint-1 test starts q4 = π beyond the 3.1 rad limit and a discrete
+    plant enforces limits). The continuous-time law feeds the plant directly, so the plant's own
+    step samples it at 500 Hz with no delay (a discrete controller would add one: simultaneous
+    discrete updates read the previous sample). Returns (wall s, RMSE rad, CPU s, logs)."""
+    import re
+    from unittest import mock
+
+    from pydrake.multibody.parsing import Parser
+    from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, DiscreteContactApproximation
+
+    import drake_smc.wam_control.diagram as wam_diagram
+    from drake_smc.wam.urdf import make_wam_urdf
+
+    def discrete_wam(builder, params, time_step, **_):
+        plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=2e-3)
+        plant.set_name("plant")
+        urdf = re.sub(r'lower="[^"]*" upper="[^"]*" ', "", make_wam_urdf(params))
+        Parser(plant).AddModelsFromString(urdf, "urdf")
+        plant.set_discrete_contact_approximation(DiscreteContactApproximation.kTamsi)
+        plant.Finalize()
+        return plant, scene_graph
+
+    with mock.patch.object(wam_diagram, "add_wam_plant", discrete_wam):
+        wall, r, _, cpu, logs = drake_run(duration, 0.0, SAMPLED, log_dt=2e-3)
+    return wall, r, cpu, logs
+
+
+def _sample_row(name: str, duration: float, wall: float, cpu: float, base_wall: float) -> str:
+    samples = round(duration / 2e-3)
+    return (
+        f"  {name:<52s} wall {wall:6.2f} s  realtime x{duration / wall:6.1f}  {wall / samples * 1e6:6.1f} µs/sample "
+        f"(CPU {cpu / samples * 1e6:6.1f})  ({wall / base_wall:4.2f}x)"
+    )
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=20.0, help="simulated time, s")
     parser.add_argument("--skip-slow", action="store_true", help="skip the slow Newton-Euler peers")
+    parser.add_argument("--repeat", type=int, default=3, help="Drake runs per row (best wall shown)")
     args = parser.parse_args()
-    T = args.duration
+    T, rep = args.duration, args.repeat
     print(f"WAM NFTSMC, joint 1, ω = 1 rad/s, {T:g} s simulated (shared machine: timings are noisy)\n")
 
-    modes = (("continuous (RK2, 1 ms fixed)", 0.0, CONTINUOUS), ("500 Hz + ZOH (RK2, 2 ms)", 2e-3, SAMPLED))
+    modes = (
+        ("continuous (RK2, 1 ms fixed)", 0.0, CONTINUOUS),
+        ("500 Hz, discrete controller (RK2, 2 ms, one step per sample)", 2e-3, SAMPLED),
+    )
     for mode, period, config in modes:
-        wall, ref, nfev = drake_run(T, period, config)
+        wall, ref, nfev, cpu, _ = drake_run(T, period, config, repeat=rep)
         print(f"{mode}:")
         print(_row("Drake (InverseDynamics, law in Python)", T, wall, ref, ref, nfev, wall))
-        w2, r2, n2 = drake_run(T, period, config, nominal="thesis")
+        if period > 0.0:
+            w1, r1, n1, _, _ = drake_run(T, period, config, sampling="zero_order_hold", repeat=rep)
+            print(_row("Drake (continuous law + ZeroOrderHold)", T, w1, r1, ref, n1, wall))
+        w2, r2, n2, _, _ = drake_run(T, period, config, nominal="thesis", repeat=rep)
         print(_row("Drake (Newton-Euler nominal in Python)", T, w2, r2, ref, n2, wall))
         if period == 0.0:
-            w3, r3, n3 = drake_run(T, period, CONTINUOUS_EC, log_dt=1e-2)
+            w3, r3, n3, _, _ = drake_run(T, period, CONTINUOUS_EC, log_dt=1e-2, repeat=rep)
             print(_row("Drake (RK3, error control 1e-2, 10 ms log)", T, w3, r3, ref, n3, wall))
         peers = [PinocchioPeer()] + ([] if args.skip_slow else [NumpyPeer()])
         for peer in peers:
@@ -231,6 +404,24 @@ def main() -> None:
                 pw, pr, pn = peer_fixed_step(peer, T, period, sampled=True)
                 print(_row(f"{peer.name} (RK2, 2 ms, τ held)", T, pw, pr, ref, pn, wall))
         print()
+        if period > 0.0:
+            print("500 Hz mode, where the time goes (Drake, best of the repeats; ratio to the first row):")
+            print(_sample_row("discrete controller (the row above)", T, wall, cpu, wall))
+            w, _, _, c, _ = drake_run(T, period, config, sampling="zero_order_hold", repeat=rep)
+            print(_sample_row("continuous law + ZeroOrderHold", T, w, c, wall))
+            w, c = drake_floor_run(T, repeat=rep)
+            print(_sample_row("no Python: constant law, same C++ systems + 3 logs", T, w, c, wall))
+            w, c = drake_floor_run(T, with_python_free_loop=False, repeat=rep)
+            print(_sample_row("plant alone (2 f-evals per sample), constant τ", T, w, c, wall))
+            w, _, _, c, _ = drake_run(T, period, config, log_diagnostics=True, repeat=rep)
+            print(_sample_row("discrete + S and τ - G logged (the scenarios')", T, w, c, wall))
+            w, _, _, c, _ = drake_run(T, period, config, log_diagnostics=True, sampling="zero_order_hold", repeat=rep)
+            print(_sample_row("ZeroOrderHold + S and τ - G logged (3 holds)", T, w, c, wall))
+            w, _, _, c, _ = drake_run(T, period, config, log_diagnostics=True, check_every_step=True, repeat=rep)
+            print(_sample_row("discrete + S, τ - G + per-step divergence monitor", T, w, c, wall))
+            print()
+            sampled_integrator_study(T)
+            print()
     per_call_costs()
 
 

@@ -196,3 +196,137 @@ def test_combined_motion_uses_the_thesis_reference():
 def test_family_rejects_bad_config(changes, message):
     with pytest.raises(ValueError, match=message):
         WamTracking(**changes).validate()
+
+
+# -- 500 Hz as a discrete controller (docs/notes/wam_tracking.md, Performance) ------------------
+def _counted(controller_config, **kw):
+    """Run with a call counter on the controller's law kernel; return (logs, diagram, calls)."""
+    cfg = WamTrackingDiagramConfig(
+        controller=controller_config, offsets=Q0, amplitudes=np.array([1.0, 0, 0, 0]), omega=np.ones(4), **kw
+    )
+    diagram, handles = make_wam_tracking_diagram(cfg)
+    kernel, calls = handles.controller._kernel, [0]
+
+    def counted(x, d):
+        calls[0] += 1
+        return kernel(x, d)
+
+    handles.controller._kernel = counted
+    context = diagram.CreateDefaultContext()
+    set_initial_state(diagram, handles, context, Q0 + np.array([0.05, 0.02, -0.02, 0.03]))
+    outcome = simulate(diagram, 0.5, SimulatorConfig(**_SAMPLED_RK2), context=context)
+    return read_logs(handles, outcome.context), diagram, calls[0]
+
+
+_SAMPLED_RK2 = dict(integration_scheme="runge_kutta2", max_step_size=2e-3, use_error_control=False)
+
+
+@pytest.mark.parametrize(
+    "controller, kind",
+    [(Nftsmc(), "plant"), (BoundaryLayerSmc(), "plant"), (Nftsmc(), "thesis")],
+    ids=["nftsmc-inverse_dynamics", "smc-inverse_dynamics", "nftsmc-newton_euler"],
+)
+def test_discrete_controller_gives_the_zero_order_hold_closed_loop(controller, kind):
+    # Both sample the law at the plant state of t_k and hold τ_k = M v + C + G for 2 ms; they
+    # differ only in which system holds what, so the logs agree to rounding (0.5 s, 250 samples,
+    # all four joints off the reference). Each samples the law once per period, not per RK2 stage.
+    kw = dict(control_period=0.002, logging_period=0.002, nominal=NominalModelConfig(kind=kind))
+    zoh, zoh_diagram, zoh_calls = _counted(controller, sampling="zero_order_hold", **kw)
+    disc, disc_diagram, disc_calls = _counted(controller, sampling="discrete_controller", **kw)
+    for name in ("state", "reference"):
+        np.testing.assert_allclose(disc[name], zoh[name], rtol=0, atol=1e-12)
+    for name in ("actuation", "effort_without_gravity", "sliding_surface"):
+        np.testing.assert_allclose(disc[name], zoh[name], rtol=0, atol=1e-10)
+    samples = 250  # updates at t = 0, 0.002, ..., 0.498
+    assert samples <= zoh_calls <= samples + 2 and samples <= disc_calls <= samples + 2, (zoh_calls, disc_calls)
+    names = {s.get_name() for s in disc_diagram.GetSystems()}
+    assert "zero_order_hold" not in names and "zero_order_hold" in {s.get_name() for s in zoh_diagram.GetSystems()}
+    assert abs(zoh["actuation"][1, 0]) > 5.0  # not a trivial loop: joint 2 holds the arm
+
+
+def test_discrete_controller_ports_hold_the_sample():
+    from drake_smc.wam_control import laws
+    from drake_smc.wam_control.controllers import Backstepping as BacksteppingSystem
+
+    system = BacksteppingSystem(2.0, 3.0, num_joints=4, update_period=0.002)
+    context = system.CreateDefaultContext()
+    x = np.array([0.5, -0.5, 0.2, 1.0, 0.3, 0.1, -0.2, 0.5])
+    d = np.concatenate([x[:4] - np.array([0.1, -0.2, 0.05, 0.0]), np.zeros(4), np.array([1.0, 0.0, -1.0, 0.5])])
+    system.GetInputPort("estimated_state").FixValue(context, x)
+    system.GetInputPort("desired_state").FixValue(context, d)
+    np.testing.assert_array_equal(system.GetOutputPort("desired_acceleration").Eval(context), np.zeros(4))
+    system.initialize_sample(context)
+    v, e2 = laws.backstepping_acceleration(x[:4] - d[:4], x[4:], d[8:], np.full(4, 2.0), np.full(4, 3.0))
+    np.testing.assert_allclose(system.GetOutputPort("desired_acceleration").Eval(context), v, atol=1e-14)
+    np.testing.assert_allclose(system.GetOutputPort("sliding_surface").Eval(context), e2, atol=1e-14)
+    np.testing.assert_array_equal(system.GetOutputPort("sampled_state").Eval(context), x)
+    # Held: a new input changes nothing until the next sample.
+    system.GetInputPort("estimated_state").FixValue(context, x + 1.0)
+    np.testing.assert_allclose(system.GetOutputPort("desired_acceleration").Eval(context), v, atol=1e-14)
+    with pytest.raises(ValueError, match="update_period"):
+        BacksteppingSystem(2.0, 3.0, num_joints=4, update_period=-0.002)
+
+
+def test_law_kernels_equal_the_vector_laws():
+    from drake_smc.wam_control import laws
+
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        e, ed, qdd = rng.normal(scale=0.1, size=4), rng.normal(scale=0.5, size=4), rng.normal(size=4)
+        a, b, k = rng.uniform(1, 6, 4), rng.uniform(0.1, 0.5, 4), rng.uniform(2, 12, 4)
+        q_d = rng.normal(size=4)
+        x, d = np.concatenate([q_d + e, ed]).tolist(), np.concatenate([q_d, np.zeros(4), qdd]).tolist()
+        cases = [
+            (laws.backstepping_acceleration(e, ed, qdd, a, k), laws.backstepping_joints_kernel(a, k)),
+            (
+                laws.boundary_layer_smc_acceleration(e, ed, qdd, a, k, 0.05),
+                laws.boundary_layer_smc_joints_kernel(a, k, 0.05),
+            ),
+            (
+                laws.boundary_layer_smc_acceleration(e, ed, qdd, a, k, 0.05, "sign"),
+                laws.boundary_layer_smc_joints_kernel(a, k, 0.05, use_sign=True),
+            ),
+            (
+                laws.nftsmc_acceleration(e, ed, qdd, a, b, k, 7, 5, eps=0.02, rho=0.5, gamma=2.0),
+                laws.nftsmc_joints_kernel(a, 1 / b, k + 1.0, 7, 5, 0.02),
+            ),
+            (
+                laws.nftsmc_acceleration(e, ed, qdd, a, b, k, 5, 3, eps=0.01, switching="sign"),
+                laws.nftsmc_joints_kernel(a, 1 / b, k, 5, 3, 0.01, use_sign=True),
+            ),
+            (
+                laws.ntsmc_acceleration(e, ed, qdd, b, k, 5, 3, eps=0.01),
+                laws.nftsmc_joints_kernel(0 * a, 1 / b, k, 5, 3, 0.01),
+            ),
+        ]
+        for (v, s), kernel in cases:
+            # e = x - d is recomputed from lists, so allow its rounding (|q_d| ~ 1 rad).
+            kv, ks = kernel(x, d)
+            np.testing.assert_allclose(kv, v, rtol=1e-12, atol=1e-12)
+            np.testing.assert_allclose(ks, s, rtol=1e-12, atol=1e-14)
+
+
+def test_family_sampling_modes_and_after_run_divergence_check():
+    from drake_smc.experiments.wam_tracking import check_logged_state
+    from drake_smc.simulation import SimulationDiverged
+
+    results = {}
+    for sampling, check in (("zero_order_hold", True), ("discrete_controller", False)):
+        cfg = WamTracking(
+            controller=Nftsmc(), chapter=5, control_period=0.002, sampling=sampling, check_every_step=check
+        )
+        settings = RunSettings(duration=0.3, simulator=SimulatorConfig(**_SAMPLED_RK2), logging_period=0.002)
+        results[sampling] = cfg.run(settings).metrics
+    for key in ("rmse_mrad", "mean_effort_without_gravity_Nm", "max_abs_torque_Nm"):
+        assert results["discrete_controller"][key] == pytest.approx(results["zero_order_hold"][key], rel=1e-9)
+    with pytest.raises(ValueError, match="sampling"):
+        WamTracking(control_period=0.002, sampling="first_order_hold").validate()
+    t = np.arange(5) * 0.002
+    state = np.zeros((8, 5))
+    check_logged_state({"t": t, "state": state}, np.zeros(8), 0.008)  # finite: no error
+    state[2, 3] = np.nan
+    with pytest.raises(SimulationDiverged, match=r"t = 0\.006") as info:
+        check_logged_state({"t": t, "state": state}, np.zeros(8), 0.008)
+    assert info.value.time == pytest.approx(0.006)
+    with pytest.raises(SimulationDiverged, match="final state"):
+        check_logged_state({"t": t, "state": np.zeros((8, 5))}, np.full(8, 2e6), 0.008)

@@ -16,12 +16,13 @@ import numpy as np
 
 from drake_smc import metrics as m
 from drake_smc.experiments.base import ExperimentResult, RunSettings, Table
-from drake_smc.simulation import simulate
+from drake_smc.simulation import SimulationDiverged, simulate
 from drake_smc.validation import as_finite_vector, require_choice, require_in_range, require_positive
 from drake_smc.wam.parameters import PARAMETER_SET_NAMES
 from drake_smc.wam_control import thesis_data
 from drake_smc.wam_control.config import ControllerConfig, Nftsmc
 from drake_smc.wam_control.diagram import (
+    SAMPLING_MODES,
     WamTrackingDiagramConfig,
     make_wam_tracking_diagram,
     read_logs,
@@ -56,6 +57,14 @@ class WamTracking:
     joint_damping: list[float] | None = None  # simulated plant only, N·m·s/rad
     joint_friction: list[float] | None = None  # simulated plant only, Coulomb N·m
     control_period: float = 0.0  # 0 = continuous-time law; 0.002 = 500 Hz + zero-order hold
+    # With control_period > 0: "discrete_controller" (the law as a discrete system, τ held by
+    # InverseDynamics of the sampled state) or "zero_order_hold" (a continuous law behind ZOHs).
+    # The same closed loop (to rounding, tests/test_wam_tracking.py); the discrete one is faster.
+    sampling: str = "discrete_controller"
+    # True: Drake monitor checks the state at every step (stops a diverging run at once, costs
+    # ≈ 40 µs per step in Python). False: the logged state (every logging period) and the final
+    # state are checked after the run, with the same bound; a divergence still raises.
+    check_every_step: bool = False
     use_inverse_dynamics: bool = True  # τ from Drake's InverseDynamics (plant nominal only)
     settling_band: float = 1.0e-3  # rad, for settling_time_s
     thesis_table: str = ""  # "", "4.3", "5.4_simulation", "5.4_experiment"
@@ -80,6 +89,7 @@ class WamTracking:
         require_choice("plant_parameters", self.plant_parameters, PARAMETER_SET_NAMES)
         self.nominal.validate()
         require_in_range("control_period (s)", self.control_period, 0.0, 0.1, closed="[]")
+        require_choice("sampling", self.sampling, SAMPLING_MODES)
         require_positive("settling_band (rad)", self.settling_band)
         require_choice("thesis_table", self.thesis_table, thesis_data.THESIS_TABLES)
         # Build the controller once without a model: checks the gains (ValueError on bad ones).
@@ -121,6 +131,7 @@ class WamTracking:
             joint_damping=opt(self.joint_damping),
             joint_friction=opt(self.joint_friction),
             control_period=self.control_period,
+            sampling=self.sampling,
             use_inverse_dynamics=self.use_inverse_dynamics,
             logging_period=logging_period,
         )
@@ -132,8 +143,13 @@ class WamTracking:
         context = diagram.CreateDefaultContext()
         q0 = self.initial_q() + np.asarray(self.initial_position_error, dtype=float)
         set_initial_state(diagram, handles, context, q0, self.initial_qd(q0))
-        outcome = simulate(diagram, settings.duration, settings.simulator, context=context)
+        outcome = simulate(
+            diagram, settings.duration, settings.simulator, context=context, check_every_step=self.check_every_step
+        )
         logs = read_logs(handles, outcome.context)
+        if not self.check_every_step:
+            ctx = outcome.context
+            check_logged_state(logs, ctx.get_continuous_state_vector().CopyToVector(), ctx.get_time())
         per_joint = tracking_metrics(logs, self.settling_band)
         label = self.controller.label()
         joints = [self.joint - 1] if self.motion == "individual" else [0, 1, 2, 3]
@@ -200,6 +216,36 @@ class WamTracking:
             rows=rows,
             notes=f"Run length {duration:g} s (the thesis does not state its own). τ - G is the "
             "controller's torque without the nominal gravity term (the WAM compensates gravity itself).",
+        )
+
+
+STATE_BOUND = 1e6  # the bound of drake_smc.simulation.simulate's monitor
+
+
+def check_logged_state(
+    logs: dict[str, np.ndarray], final_state: np.ndarray, final_time: float, bound: float = STATE_BOUND
+) -> None:
+    """Raise :class:`SimulationDiverged` (time and state of the first bad sample) if a logged or
+    the final plant state is non-finite or beyond ``bound``: the after-run form of the
+    per-step monitor, at the logging period's resolution."""
+    x = logs["state"]
+    bad = ~np.all(np.isfinite(x) & (np.abs(np.nan_to_num(x, nan=np.inf)) <= bound), axis=0)
+    if np.any(bad):
+        k = int(np.argmax(bad))
+        t = float(logs["t"][k])
+        raise SimulationDiverged(
+            f"simulation diverged at t = {t:.6g} s: state {np.array2string(x[:, k], precision=4)} "
+            f"is non-finite or beyond ±{bound:g}",
+            t,
+            x[:, k].copy(),
+        )
+    if not (np.all(np.isfinite(final_state)) and np.max(np.abs(final_state), initial=0.0) <= bound):
+        t = float(final_time)
+        raise SimulationDiverged(
+            f"simulation diverged by t = {t:.6g} s: final state "
+            f"{np.array2string(final_state, precision=4)} is non-finite or beyond ±{bound:g}",
+            t,
+            final_state.copy(),
         )
 
 

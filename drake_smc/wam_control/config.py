@@ -2,6 +2,7 @@
 
 ``!Backstepping {k1, k2}``, ``!BoundaryLayerSmc {lam, k, eps}``, ``!Ntsmc {b, k, p, q, ...}``,
 ``!Nftsmc {a, b, k, p, q, rho, gamma, eps, alpha_rule, error_bound}``. Each ``make(nominal)`` builds
+(``make(nominal, n, update_period)``: as a discrete controller sampled every ``update_period`` s)
 the matching LeafSystem of :mod:`drake_smc.wam_control.controllers`; gains are per-joint lists
 (one entry broadcasts to every joint). Defaults are the gains used in our scenario files; the
 chapter-5 ones (K = 10, A = 5, B = 0.2, p/q = 5/3, ε = 0.01) are the thesis's (§5.6).
@@ -33,8 +34,8 @@ class Backstepping:
     k1: list[float] = dc.field(default_factory=lambda: _four(5.0))
     k2: list[float] = dc.field(default_factory=lambda: _four(5.0))
 
-    def make(self, nominal: NominalModel | None, n: int = 4) -> controllers.Backstepping:
-        return controllers.Backstepping(_gain("k1", self.k1, n), _gain("k2", self.k2, n), nominal, n)
+    def make(self, nominal: NominalModel | None, n: int = 4, update_period: float = 0.0) -> controllers.Backstepping:
+        return controllers.Backstepping(_gain("k1", self.k1, n), _gain("k2", self.k2, n), nominal, n, update_period)
 
     def label(self) -> str:
         return "Backstepping"
@@ -53,9 +54,11 @@ class BoundaryLayerSmc:
     eps: float = 0.05
     switching: str = "per_joint"  # "per_joint" | "vector" | "sign"
 
-    def make(self, nominal: NominalModel | None, n: int = 4) -> controllers.BoundaryLayerSmc:
+    def make(
+        self, nominal: NominalModel | None, n: int = 4, update_period: float = 0.0
+    ) -> controllers.BoundaryLayerSmc:
         return controllers.BoundaryLayerSmc(
-            _gain("lam", self.lam, n), _gain("k", self.k, n), self.eps, nominal, n, self.switching
+            _gain("lam", self.lam, n), _gain("k", self.k, n), self.eps, nominal, n, self.switching, update_period
         )
 
     def label(self) -> str:
@@ -79,7 +82,9 @@ class Ntsmc:
     gamma: float = 0.0
     switching: str = "per_joint"
 
-    def make(self, nominal: NominalModel | None, n: int = 4) -> controllers.NonsingularTerminalSmc:
+    def make(
+        self, nominal: NominalModel | None, n: int = 4, update_period: float = 0.0
+    ) -> controllers.NonsingularTerminalSmc:
         return controllers.NonsingularTerminalSmc(
             _gain("b", self.b, n),
             _gain("k", self.k, n),
@@ -91,6 +96,7 @@ class Ntsmc:
             nominal,
             n,
             self.switching,
+            update_period,
         )
 
     def label(self) -> str:
@@ -118,7 +124,9 @@ class Nftsmc:
     alpha_rule: bool = False
     error_bound: list[float] = dc.field(default_factory=lambda: _four(0.1))
 
-    def make(self, nominal: NominalModel | None, n: int = 4) -> controllers.NonsingularFastTerminalSmc:
+    def make(
+        self, nominal: NominalModel | None, n: int = 4, update_period: float = 0.0
+    ) -> controllers.NonsingularFastTerminalSmc:
         kw = dict(
             b=_gain("b", self.b, n),
             k=_gain("k", self.k, n),
@@ -130,6 +138,7 @@ class Nftsmc:
             nominal=nominal,
             num_joints=n,
             switching=self.switching,
+            update_period=update_period,
         )
         if self.alpha_rule:
             return controllers.NonsingularFastTerminalSmc(error_bound=_gain("error_bound", self.error_bound, n), **kw)

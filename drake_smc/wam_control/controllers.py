@@ -10,13 +10,21 @@ Every controller has the same ports:
 
 The law is evaluated once per context into a cache entry that every output reads, so a logger
 asking for S or τ - G at a step costs no second evaluation. Gains are validated at construction.
+
+``update_period > 0`` makes the controller **discrete** (the WAM's 500 Hz loop without a separate
+``ZeroOrderHold``): one periodic discrete update per sample evaluates the law at the sampled
+state and stores ``[v]``, ``[S]`` and the sampled ``[q; q̇]`` as discrete state;
+``desired_acceleration``, ``sliding_surface`` and ``sampled_state`` are then state output ports
+(no Python when read), and ``actuation`` / ``effort_without_gravity`` depend on the discrete
+state only, so they too are computed once per sample. Feed ``sampled_state`` to Drake's
+``InverseDynamics`` and its τ is held for the period exactly as a ZOH of τ would hold it.
 """
 
 from __future__ import annotations
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import Context, LeafSystem, ValueProducer
+from pydrake.systems.framework import Context, DiscreteValues, LeafSystem, ValueProducer
 
 from drake_smc.validation import require_choice, require_positive
 from drake_smc.wam_control import laws
@@ -24,20 +32,28 @@ from drake_smc.wam_control.nominal import NominalModel
 
 
 class _TrackingController(LeafSystem):
-    """Shared ports and caching. Subclasses set either ``self._joint_law(e_i, ė_i, q̈_d,i, *gains_i)
-    -> (v_i, S_i)`` with ``self._joint_gains`` (one tuple per joint; the fast path), or the vector
-    ``self._law(e, ė, q̈_d) -> (v, S)``."""
+    """Shared ports, caching and the discrete mode. Subclasses set the vector
+    ``self._law(e, ė, q̈_d) -> (v, S)`` and, for the hot path, ``self._kernel(x, d) -> (v, S)`` on
+    Python lists (a ``laws.*_joints_kernel``; the fastest) or ``self._joint_law(e_i, ė_i, q̈_d,i,
+    *gains_i) -> (v_i, S_i)`` with ``self._joint_gains`` (one tuple per joint)."""
 
     _joint_law = None
     _joint_gains: tuple = ()
+    _kernel = None  # laws.*_joints_kernel: (x list, d list) -> (v, S) lists; preferred when set
 
-    def __init__(self, nominal: NominalModel | None, num_joints: int | None = None) -> None:
+    def __init__(self, nominal: NominalModel | None, num_joints: int | None = None, update_period: float = 0.0) -> None:
         super().__init__()
         n = num_joints if num_joints is not None else (nominal.num_joints if nominal else 4)
         self.num_joints = n
         self.nominal = nominal
+        if not (np.isfinite(update_period) and update_period >= 0.0):
+            raise ValueError(f"update_period must be 0 (continuous) or > 0 s, got {update_period}")
+        self.update_period = float(update_period)
         self._state_port = self.DeclareVectorInputPort("estimated_state", 2 * n)
         self._desired_port = self.DeclareVectorInputPort("desired_state", 3 * n)
+        if self.update_period > 0.0:
+            self._declare_discrete(n)
+            return
         inputs = {
             self.input_port_ticket(self._state_port.get_index()),
             self.input_port_ticket(self._desired_port.get_index()),
@@ -59,26 +75,70 @@ class _TrackingController(LeafSystem):
         self.DeclareVectorOutputPort("effort_without_gravity", n, self._calc_effort, torque)
         self.DeclareVectorOutputPort("desired_acceleration", n, self._calc_acceleration, law)
 
+    def _declare_discrete(self, n: int) -> None:
+        """Discrete state groups v (n), S (n), sampled [q; q̇] (2n), updated every period."""
+        self._v_group = self.DeclareDiscreteState(n)
+        self._s_group = self.DeclareDiscreteState(n)
+        self._x_group = self.DeclareDiscreteState(2 * n)
+        self.DeclarePeriodicDiscreteUpdateEvent(self.update_period, 0.0, self._update)
+        # τ depends on the held v and sampled state only: once per sample, not per integrator stage.
+        self._torque_cache = self.DeclareCacheEntry(
+            "torque [tau; tau - G]",
+            ValueProducer(allocate=lambda: AbstractValue.Make(np.zeros(2 * n)), calc=self._calc_torque),
+            {self.xd_ticket()},
+        )
+        torque = {self._torque_cache.ticket()}
+        self.DeclareVectorOutputPort("actuation", n, self._calc_actuation, torque)
+        self.DeclareStateOutputPort("sliding_surface", self._s_group)
+        self.DeclareVectorOutputPort("effort_without_gravity", n, self._calc_effort, torque)
+        self.DeclareStateOutputPort("desired_acceleration", self._v_group)
+        self.DeclareStateOutputPort("sampled_state", self._x_group)
+
     # The law: overridden per controller.
     def _law(self, e: np.ndarray, e_dot: np.ndarray, qdd_d: np.ndarray):
         raise NotImplementedError
 
+    def _evaluate_law(self, x: np.ndarray, d: np.ndarray) -> tuple[list, list] | tuple[np.ndarray, np.ndarray]:
+        """``(v, S)`` at the estimated state ``x`` and desired state ``d``."""
+        n = self.num_joints
+        if self._kernel is not None:
+            # Python floats: for 4 joints much cheaper than small numpy arrays (see laws.py).
+            return self._kernel(x.tolist(), d.tolist())
+        if self._joint_law is not None:
+            xl, dl = x.tolist(), d.tolist()
+            law = self._joint_law
+            vs = [law(xl[i] - dl[i], xl[n + i] - dl[n + i], dl[2 * n + i], *g) for i, g in enumerate(self._joint_gains)]
+            return [v for v, _ in vs], [s for _, s in vs]
+        return self._law(x[:n] - d[:n], x[n:] - d[n : 2 * n], d[2 * n :])
+
     def _calc_law(self, context: Context, value: AbstractValue) -> None:
         n = self.num_joints
         out = value.get_mutable_value()
-        if self._joint_law is not None:
-            # Python floats: for 4 joints much cheaper than small numpy arrays (see laws.py).
-            x = self._state_port.Eval(context).tolist()
-            d = self._desired_port.Eval(context).tolist()
-            law = self._joint_law
-            for i, gains in enumerate(self._joint_gains):
-                out[i], out[n + i] = law(x[i] - d[i], x[n + i] - d[n + i], d[2 * n + i], *gains)
-            return
-        x = self._state_port.Eval(context)
-        d = self._desired_port.Eval(context)
-        v, s = self._law(x[:n] - d[:n], x[n:] - d[n : 2 * n], d[2 * n :])
+        v, s = self._evaluate_law(self._state_port.Eval(context), self._desired_port.Eval(context))
         out[:n] = v
         out[n:] = s
+
+    def _update(self, context: Context, discrete_state: DiscreteValues) -> None:
+        """The periodic sample: law at the current state, stored with the state it was sampled at."""
+        x = self._state_port.Eval(context)
+        v, s = self._evaluate_law(x, self._desired_port.Eval(context))
+        # ndarray arguments: ≈ 3× cheaper for pybind than lists.
+        discrete_state.set_value(self._v_group, np.array(v))
+        discrete_state.set_value(self._s_group, np.array(s))
+        discrete_state.set_value(self._x_group, x)
+
+    def initialize_sample(self, context: Context) -> None:
+        """Discrete mode: set the held values to the sample at ``context``'s time and inputs (the
+        update of t = 0 then reproduces them), so logs start at the applied values, not zeros."""
+        if self.update_period > 0.0:
+            self._update(context, context.get_mutable_discrete_state())
+
+    def _sampled(self, context: Context) -> tuple[np.ndarray, np.ndarray]:
+        """``(x, v)`` the torque is computed from: the sampled state and held v (discrete mode),
+        or the current input and law (continuous mode)."""
+        if self.update_period > 0.0:
+            return context.get_discrete_state(self._x_group).value(), context.get_discrete_state(self._v_group).value()
+        return self._state_port.Eval(context), self._law_cache.Eval(context)[: self.num_joints]
 
     def _calc_torque(self, context: Context, value: AbstractValue) -> None:
         if self.nominal is None:
@@ -87,8 +147,7 @@ class _TrackingController(LeafSystem):
                 "desired_acceleration and sliding_surface are available"
             )
         n = self.num_joints
-        x = self._state_port.Eval(context)
-        v = self._law_cache.Eval(context)[:n]
+        x, v = self._sampled(context)
         tau, effort = self.nominal.torque_and_effort(x[:n], x[n:], v)
         out = value.get_mutable_value()
         out[:n] = tau
@@ -106,6 +165,10 @@ class _TrackingController(LeafSystem):
     def _calc_acceleration(self, context: Context, output) -> None:
         output.SetFromVector(self._law_cache.Eval(context)[: self.num_joints])
 
+    def get_sampled_state_output_port(self):
+        """Discrete mode only: the ``[q; q̇]`` of the last sample (feed it to ``InverseDynamics``)."""
+        return self.GetOutputPort("sampled_state")
+
     def get_estimated_state_input_port(self):
         return self._state_port
 
@@ -121,13 +184,16 @@ def _check_switching(eps: float, switching: str) -> None:
 class Backstepping(_TrackingController):
     """Backstepping control (4.4.5), (4.4.9), (4.4.11); ``sliding_surface`` is e2 = ė + K1 e."""
 
-    def __init__(self, k1, k2, nominal: NominalModel | None = None, num_joints: int | None = None):
-        super().__init__(nominal, num_joints)
+    def __init__(
+        self, k1, k2, nominal: NominalModel | None = None, num_joints: int | None = None, update_period: float = 0.0
+    ):
+        super().__init__(nominal, num_joints, update_period)
         n = self.num_joints
         self.k1 = laws.check_gains("k1", k1, n)
         self.k2 = laws.check_gains("k2", k2, n)
         self._joint_law = laws.backstepping_joint
         self._joint_gains = tuple((float(a), float(b)) for a, b in zip(self.k1, self.k2))
+        self._kernel = laws.backstepping_joints_kernel(self.k1, self.k2)
         self.set_name("backstepping")
 
 
@@ -142,8 +208,9 @@ class BoundaryLayerSmc(_TrackingController):
         nominal: NominalModel | None = None,
         num_joints: int | None = None,
         switching: str = "per_joint",
+        update_period: float = 0.0,
     ):
-        super().__init__(nominal, num_joints)
+        super().__init__(nominal, num_joints, update_period)
         n = self.num_joints
         self.lam = laws.check_gains("lam", lam, n)
         self.k = laws.check_gains("k", k, n)
@@ -158,6 +225,7 @@ class BoundaryLayerSmc(_TrackingController):
             self._joint_law = laws.boundary_layer_smc_joint
             sign = switching == "sign"
             self._joint_gains = tuple((float(a), float(b), eps_v, sign) for a, b in zip(lam_v, k_v))
+            self._kernel = laws.boundary_layer_smc_joints_kernel(lam_v, k_v, eps_v, sign)
         self.set_name("boundary_layer_smc")
 
 
@@ -176,8 +244,9 @@ class NonsingularTerminalSmc(_TrackingController):
         nominal: NominalModel | None = None,
         num_joints: int | None = None,
         switching: str = "per_joint",
+        update_period: float = 0.0,
     ):
-        super().__init__(nominal, num_joints)
+        super().__init__(nominal, num_joints, update_period)
         n = self.num_joints
         self.b = laws.check_gains("b", b, n)
         self.k = laws.check_gains("k", k, n)
@@ -194,6 +263,7 @@ class NonsingularTerminalSmc(_TrackingController):
             self._joint_gains = tuple(
                 (0.0, 1.0 / bb, float(kk), pi, qi, eps_v, switching == "sign") for bb, kk in zip(b_v, robust)
             )
+            self._kernel = laws.nftsmc_joints_kernel(np.zeros(n), 1.0 / b_v, robust, pi, qi, eps_v, switching == "sign")
         self.set_name("ntsmc")
 
 
@@ -218,8 +288,9 @@ class NonsingularFastTerminalSmc(_TrackingController):
         num_joints: int | None = None,
         switching: str = "per_joint",
         error_bound=None,
+        update_period: float = 0.0,
     ):
-        super().__init__(nominal, num_joints)
+        super().__init__(nominal, num_joints, update_period)
         n = self.num_joints
         laws.check_terminal_gains(p, q, eps, rho, gamma, switching)
         if (a is None) == (error_bound is None):
@@ -242,4 +313,5 @@ class NonsingularFastTerminalSmc(_TrackingController):
                 (float(aa), 1.0 / bb, float(kk), pi, qi, eps_v, switching == "sign")
                 for aa, bb, kk in zip(a_v, b_v, robust)
             )
+            self._kernel = laws.nftsmc_joints_kernel(a_v, 1.0 / b_v, robust, pi, qi, eps_v, switching == "sign")
         self.set_name("nftsmc")

@@ -16,6 +16,10 @@
 * ``control_period = 0`` runs the law in continuous time (the thesis's simulations);
   ``control_period = 0.002`` samples it at 500 Hz, the WAM's control rate, through a
   ``ZeroOrderHold`` of τ (and of the logged S and τ - G, so the logs show what was held).
+  ``sampling = "discrete_controller"`` gives the same sampled closed loop without holds: the law is a
+  discrete controller (one periodic update per sample) whose ``sampled_state`` feeds
+  ``InverseDynamics``, so τ, τ - G and S depend on discrete state only and are evaluated once per
+  sample (faster; see docs/notes/wam_tracking.md, Performance).
 * Loggers (``LogVectorOutput``): ``state``, ``reference``, ``actuation`` (the saturated τ the
   plant receives), ``effort_without_gravity`` (τ - G) and ``sliding_surface`` (S).
 """
@@ -36,6 +40,8 @@ from drake_smc.wam_control.references import make_sinusoid_reference
 
 NUM_JOINTS = 4
 LOG_NAMES = ("state", "reference", "actuation", "effort_without_gravity", "sliding_surface")
+# How a sampled law (control_period > 0) is held: a ZeroOrderHold of τ, or a discrete controller.
+SAMPLING_MODES = ("zero_order_hold", "discrete_controller")
 
 
 @dc.dataclass
@@ -51,6 +57,7 @@ class WamTrackingDiagramConfig:
     joint_damping: np.ndarray | None = None  # N·m·s/rad, simulated plant only
     joint_friction: np.ndarray | None = None  # Coulomb, N·m, simulated plant only
     control_period: float = 0.0  # s; 0 = continuous-time law, 0.002 = 500 Hz with a ZOH
+    sampling: str = "zero_order_hold"  # with control_period > 0: one of SAMPLING_MODES
     use_inverse_dynamics: bool = True  # plant nominal: τ from Drake's InverseDynamics (C++)
     logging_period: float = 1e-3  # s; 0 = every integrator step
     log_diagnostics: bool = True  # log S and τ - G too (state, reference, τ always)
@@ -64,6 +71,7 @@ class WamTrackingDiagramConfig:
         if self.control_period < 0 or not np.isfinite(self.control_period):
             raise ValueError(f"control_period must be 0 (continuous) or > 0 s, got {self.control_period}")
         require_positive("logging_period (s)", self.logging_period, allow_zero=True)
+        require_choice("sampling", self.sampling, SAMPLING_MODES)
 
 
 @dc.dataclass
@@ -85,7 +93,10 @@ def make_wam_tracking_diagram(config: WamTrackingDiagramConfig) -> tuple[Diagram
         builder, params, 0.0, joint_damping=config.joint_damping, joint_friction=config.joint_friction
     )
     nominal = make_nominal_model(config.nominal)
-    controller = builder.AddNamedSystem("controller", config.controller.make(nominal, n))
+    discrete = config.control_period > 0.0 and config.sampling == "discrete_controller"
+    controller = builder.AddNamedSystem(
+        "controller", config.controller.make(nominal, n, config.control_period if discrete else 0.0)
+    )
     reference = builder.AddNamedSystem(
         "reference", make_sinusoid_reference(config.offsets, config.amplitudes, config.omega)
     )
@@ -95,9 +106,11 @@ def make_wam_tracking_diagram(config: WamTrackingDiagramConfig) -> tuple[Diagram
 
     tau: OutputPort
     effort: OutputPort
+    # The state τ is computed from: the plant's, or (discrete controller) the held sample of it.
+    model_state = controller.GetOutputPort("sampled_state") if discrete else state
     if config.use_inverse_dynamics and isinstance(nominal, PlantNominalModel):
         inv = builder.AddNamedSystem("inverse_dynamics", InverseDynamics(nominal.plant))
-        builder.Connect(state, inv.get_input_port_estimated_state())
+        builder.Connect(model_state, inv.get_input_port_estimated_state())
         builder.Connect(controller.GetOutputPort("desired_acceleration"), inv.get_input_port_desired_acceleration())
         tau = inv.get_output_port_generalized_force()
         effort = None
@@ -107,7 +120,7 @@ def make_wam_tracking_diagram(config: WamTrackingDiagramConfig) -> tuple[Diagram
                 "gravity",
                 InverseDynamics(nominal.plant, InverseDynamics.InverseDynamicsMode.kGravityCompensation),
             )
-            builder.Connect(state, grav.get_input_port_estimated_state())
+            builder.Connect(model_state, grav.get_input_port_estimated_state())
             neg = builder.AddNamedSystem("negate_gravity", Gain(-1.0, n))
             sub = builder.AddNamedSystem("effort_without_gravity", Adder(2, n))
             builder.Connect(grav.get_output_port_generalized_force(), neg.get_input_port())
@@ -120,7 +133,7 @@ def make_wam_tracking_diagram(config: WamTrackingDiagramConfig) -> tuple[Diagram
     surface = controller.GetOutputPort("sliding_surface")
 
     holds: list = []
-    if config.control_period > 0.0:
+    if config.control_period > 0.0 and not discrete:
 
         def hold(name: str, port: OutputPort) -> OutputPort:
             zoh = builder.AddNamedSystem(name, ZeroOrderHold(config.control_period, n))
@@ -160,8 +173,10 @@ def set_initial_state(diagram: Diagram, handles: WamTrackingHandles, context, q0
     handles.plant.SetPositions(plant_context, as_finite_vector("q0", q0, NUM_JOINTS))
     qd0 = np.zeros(NUM_JOINTS) if qd0 is None else as_finite_vector("qd0", qd0, NUM_JOINTS)
     handles.plant.SetVelocities(plant_context, qd0)
-    # Start each hold at the value it samples at t = 0 (its default is 0), so the logs' first sample
-    # shows the torque actually applied from t = 0 instead of a spurious jump from zero.
+    # Start each hold (or the discrete controller) at the value it samples at t = 0 (its default is
+    # 0), so the logs' first sample shows the torque actually applied from t = 0, not a jump from 0.
+    if hasattr(handles.controller, "initialize_sample"):
+        handles.controller.initialize_sample(handles.controller.GetMyMutableContextFromRoot(context))
     for zoh in handles.holds:
         zoh_context = zoh.GetMyMutableContextFromRoot(context)
         value = zoh.get_input_port().Eval(zoh_context)

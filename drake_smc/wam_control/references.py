@@ -5,16 +5,20 @@ robot starts at rest at those positions, so we read the sinusoid as an offset fr
 joints have ``A_i = 0``): the arm starts on the reference position (e(0) = 0) with ė(0) = -A_i ω_i,
 and joint 4 (range -0.9..3.1 rad) stays inside its range. See docs/notes/wam_tracking.md.
 
-The source is built from Drake's C++ ``Sine`` system, which outputs the value and its first and
-second time derivatives analytically, so ``[q_d; q̇_d; q̈_d]`` is exact and no Python runs in the
-loop (a ``TrajectorySource`` of a ``PiecewisePolynomial`` would only approximate a sinusoid).
+The source is built from Drake's C++ ``Sine`` system, so ``[q_d; q̇_d; q̈_d]`` is analytic (to
+rounding) and no Python runs in the loop (a ``TrajectorySource`` of a ``PiecewisePolynomial`` would
+only approximate a sinusoid). One ``Sine`` of 4n channels gives ``A sin(ωt)``,
+``Aω sin(ωt + π/2) = Aω cos(ωt)``, ``Aω² sin(ωt + π) = -Aω² sin(ωt)`` and the offsets
+``θ0 sin(0·t + π/2) = θ0``, and a ``MatrixGain`` adds the offsets: two systems instead of four
+(Sine's three ports, a multiplexer, a constant and an adder), ≈ 1.7 µs less per evaluation,
+evaluated once per sample in the 500 Hz loop (docs/notes/wam_tracking.md, Performance).
 """
 
 from __future__ import annotations
 
 import numpy as np
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import Adder, ConstantVectorSource, Multiplexer, Sine
+from pydrake.systems.primitives import MatrixGain, Sine
 
 from drake_smc.validation import as_finite_vector
 
@@ -49,15 +53,20 @@ def make_sinusoid_reference(offsets, amplitudes, omega) -> Diagram:
     offsets, amplitudes, omega = _as_vectors(offsets, amplitudes, omega)
     n = offsets.size
     builder = DiagramBuilder()
-    sine = builder.AddNamedSystem("sine", Sine(amplitudes, omega, np.zeros(n)))
-    mux = builder.AddNamedSystem("stack", Multiplexer([n, n, n]))
-    offset = builder.AddNamedSystem("offset", ConstantVectorSource(np.concatenate([offsets, np.zeros(2 * n)])))
-    adder = builder.AddNamedSystem("add_offset", Adder(2, 3 * n))
-    for i in range(3):
-        builder.Connect(sine.get_output_port(i), mux.get_input_port(i))
-    builder.Connect(mux.get_output_port(0), adder.get_input_port(0))
-    builder.Connect(offset.get_output_port(), adder.get_input_port(1))
-    builder.ExportOutput(adder.get_output_port(), "desired_state")
+    zeros, quarter = np.zeros(n), np.full(n, np.pi / 2)
+    sine = builder.AddNamedSystem(
+        "sine",
+        Sine(
+            np.concatenate([amplitudes, amplitudes * omega, amplitudes * omega**2, offsets]),
+            np.concatenate([omega, omega, omega, zeros]),
+            np.concatenate([zeros, quarter, 2.0 * quarter, quarter]),
+        ),
+    )
+    # [q_d; q̇_d; q̈_d] = the first 3n channels + the offsets (last n channels) added to q_d.
+    add_offset = np.hstack([np.eye(3 * n), np.vstack([np.eye(n), np.zeros((2 * n, n))])])
+    gain = builder.AddNamedSystem("add_offset", MatrixGain(add_offset))
+    builder.Connect(sine.get_output_port(0), gain.get_input_port())
+    builder.ExportOutput(gain.get_output_port(), "desired_state")
     diagram = builder.Build()
     diagram.set_name("sinusoid_reference")
     return diagram
