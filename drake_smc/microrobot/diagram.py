@@ -10,7 +10,14 @@ from typing import Any
 
 import numpy as np
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import Demultiplexer, LogVectorOutput, Sine, TrajectorySource
+from pydrake.systems.primitives import (
+    ConstantVectorSource,
+    Demultiplexer,
+    LogVectorOutput,
+    Multiplexer,
+    Sine,
+    TrajectorySource,
+)
 
 from drake_smc.microrobot.adaptive_smc import AdaptiveSmc, AdaptiveSmcConfig
 from drake_smc.microrobot.afsmc import AdaptiveFuzzySmc, AfsmcConfig
@@ -21,6 +28,14 @@ from drake_smc.microrobot.observer import HighGainObserver
 from drake_smc.microrobot.parameters import MicroRobotParameters
 from drake_smc.microrobot.plant import MicroRobotPlant
 from drake_smc.microrobot.reference import CentrelineReference, reference_trajectory
+from drake_smc.microrobot.symbolic import (
+    AFSMC_OUTPUT_SIZES,
+    PLANT_OUTPUT_SIZES,
+    TIME_TERMS_SIZE,
+    symbolic_afsmc,
+    symbolic_observer,
+    symbolic_plant,
+)
 from drake_smc.validation import (
     as_finite_vector,
     require_choice,
@@ -35,6 +50,7 @@ CONTROLLER_NAMES = {
     "backstepping": AdaptiveBacksteppingConfig,
 }
 FEEDBACK_MODES = ("observer", "true_state")
+IMPLEMENTATIONS = ("python", "symbolic")
 
 
 def controller_config(spec: str | ControllerConfig) -> ControllerConfig:
@@ -74,6 +90,11 @@ class MicroRobotDiagramConfig:
     observer: ObserverConfig = dc.field(default_factory=ObserverConfig)
     contact_memory: bool = True
     logging_period: float = 1e-3  # s; 0 = every step
+    # "python": the LeafSystems (MicroRobotPlant, HighGainObserver, the controllers); "symbolic": plant,
+    # observer and AFSMC as SymbolicVectorSystems evaluated in C++ (drake_smc.microrobot.symbolic): same
+    # equations, ~10x cheaper derivative evaluations; needs the AFSMC, contact_memory = false (the
+    # contact's loading branch only) and no "scaling" limit in Python (per_axis / none)
+    implementation: str = "python"
 
     def validate(self) -> None:
         self.params.validate()
@@ -88,6 +109,18 @@ class MicroRobotDiagramConfig:
         require_positive("gradient_bound", self.gradient_bound)
         require_choice("feedback", self.feedback, FEEDBACK_MODES)
         require_positive("logging_period", self.logging_period, allow_zero=True)
+        require_choice("implementation", self.implementation, IMPLEMENTATIONS)
+        if self.implementation == "symbolic":
+            if not isinstance(controller_config(self.controller), AfsmcConfig):
+                raise ValueError(
+                    "implementation 'symbolic' supports the controller 'afsmc' only, got "
+                    f"{self.controller!r}"
+                )
+            if self.contact_memory:
+                raise ValueError(
+                    "implementation 'symbolic' needs contact_memory = false (the unloading branch's "
+                    "memory is a per-step discrete update); got contact_memory = true"
+                )
 
 
 def make_controller(model: MicroRobotModel, spec, theta_initial: float):
@@ -104,6 +137,8 @@ def make_micro_robot_diagram(
 ) -> tuple[Diagram, dict[str, Any]]:
     cfg = config or MicroRobotDiagramConfig()
     cfg.validate()
+    if cfg.implementation == "symbolic":
+        return _make_symbolic_diagram(cfg)
     builder = DiagramBuilder()
     plant = builder.AddNamedSystem(
         "plant", MicroRobotPlant(cfg.params, cfg.initial_state, contact_memory=cfg.contact_memory)
@@ -172,6 +207,90 @@ def make_micro_robot_diagram(
         loggers["sliding_surface"] = LogVectorOutput(
             controller.GetOutputPort("sliding_surface"), builder, period
         )
+    for name, logger in loggers.items():
+        logger.set_name(f"log_{name}")
+    diagram = builder.Build()
+    diagram.set_name("micro_robot_closed_loop")
+    handles = {
+        "plant": plant,
+        "controller": controller,
+        "observer": observer,
+        "loggers": loggers,
+        "model": model,
+        "trajectory": traj,
+    }
+    return diagram, handles
+
+
+def _make_symbolic_diagram(cfg: MicroRobotDiagramConfig) -> tuple[Diagram, dict[str, Any]]:
+    """The same loop with plant, observer and AFSMC as SymbolicVectorSystems (C++ evaluation), glued
+    with Multiplexer/Demultiplexer; the handles and loggers have the same names and layouts."""
+    builder = DiagramBuilder()
+    model = MicroRobotModel(cfg.params)
+    theta0 = 1.0 / ((1.0 + cfg.permittivity_initial_error) * cfg.params.relative_permittivity)
+    plant = builder.AddNamedSystem("plant", symbolic_plant(model, cfg.initial_state))
+    plant_in = builder.AddNamedSystem("plant_input", Multiplexer([2, 2]))
+    plant_out = builder.AddNamedSystem("plant_output", Demultiplexer(list(PLANT_OUTPUT_SIZES)))
+    builder.Connect(plant_in.get_output_port(), plant.get_input_port())
+    builder.Connect(plant.get_output_port(), plant_out.get_input_port())
+    position, state, vessel = (plant_out.get_output_port(i) for i in range(3))
+    controller = builder.AddNamedSystem(
+        "controller", symbolic_afsmc(model, controller_config(cfg.controller), theta0)
+    )
+    ctrl_in = builder.AddNamedSystem("controller_input", Multiplexer([4, 4, 2, TIME_TERMS_SIZE]))
+    builder.Connect(vessel, ctrl_in.get_input_port(3))
+    ctrl_out = builder.AddNamedSystem("controller_output", Demultiplexer(list(AFSMC_OUTPUT_SIZES)))
+    builder.Connect(ctrl_in.get_output_port(), controller.get_input_port())
+    builder.Connect(controller.get_output_port(), ctrl_out.get_input_port())
+    command, theta, adaptive, surface = (ctrl_out.get_output_port(i) for i in range(4))
+    traj = reference_trajectory(model, cfg.reference, cfg.duration)
+    source = builder.AddNamedSystem("reference", TrajectorySource(traj, output_derivative_order=2))
+    demux = builder.AddNamedSystem("reference_split", Demultiplexer([4, 2]))
+    builder.Connect(source.get_output_port(), demux.get_input_port())
+    builder.Connect(demux.get_output_port(0), ctrl_in.get_input_port(1))
+    builder.Connect(demux.get_output_port(1), ctrl_in.get_input_port(2))
+    applied = add_gradient_limit(builder, command, cfg.gradient_limit, cfg.gradient_bound)
+    builder.Connect(applied, plant_in.get_input_port(0))
+    if cfg.disturbance:
+        a, w = cfg.disturbance_amplitude, cfg.disturbance_frequency
+        dist = builder.AddNamedSystem("disturbance", Sine([a, a], [w, w], [0.0, np.pi / 2], True))
+    else:
+        dist = builder.AddNamedSystem("disturbance", ConstantVectorSource(np.zeros(2)))
+    builder.Connect(dist.get_output_port(0), plant_in.get_input_port(1))
+    observer = None
+    if cfg.feedback == "observer":
+        oc = cfg.observer
+        L, g = oc.gain, oc.coefficients
+        observer = builder.AddNamedSystem(
+            "observer",
+            symbolic_observer(
+                model,
+                (L * g[0], L * L * g[1], L * g[2], L * L * g[3]),
+                oc.initial_estimate,
+                model_based=oc.model_based,
+            ),
+        )
+        obs_in = builder.AddNamedSystem("observer_input", Multiplexer([2, 2, 1, TIME_TERMS_SIZE]))
+        builder.Connect(vessel, obs_in.get_input_port(3))
+        builder.Connect(position, obs_in.get_input_port(0))
+        builder.Connect(applied, obs_in.get_input_port(1))
+        builder.Connect(theta, obs_in.get_input_port(2))
+        builder.Connect(obs_in.get_output_port(), observer.get_input_port())
+        estimate = observer.get_output_port()
+    else:
+        estimate = state
+    builder.Connect(estimate, ctrl_in.get_input_port(0))
+    period = cfg.logging_period
+    loggers = {
+        "state": LogVectorOutput(state, builder, period),
+        "reference": LogVectorOutput(source.get_output_port(), builder, period),
+        "commanded_gradient": LogVectorOutput(command, builder, period),
+        "applied_gradient": LogVectorOutput(applied, builder, period),
+        "adaptive_state": LogVectorOutput(adaptive, builder, period),
+        "sliding_surface": LogVectorOutput(surface, builder, period),
+    }
+    if observer is not None:
+        loggers["estimated_state"] = LogVectorOutput(estimate, builder, period)
     for name, logger in loggers.items():
         logger.set_name(f"log_{name}")
     diagram = builder.Build()
