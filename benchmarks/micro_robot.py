@@ -1,11 +1,15 @@
 """Wall time of a 5 s AFSMC closed loop (plant + high-gain observer + AFSMC) in Drake vs a plain
 numpy/scipy implementation of the same loop, in the same process.
 
-Both use the same model code (drake_smc.microrobot.model, floats) so the comparison measures the
-integration framework: Drake's error-controlled implicit Euler (accuracy 1e-6) on the composed
-diagram of three Python LeafSystems vs scipy.integrate.solve_ivp (BDF and Radau, rtol = atol = 1e-6)
-on one right-hand-side function of the 11 stacked states. Table 3.1 data, Permendur, disturbance D,
-no gradient limit. Run:  PYTHONPATH=. python benchmarks/micro_robot.py [--duration 5]
+Drake: the diagram of ``make_micro_robot_diagram`` with ``implementation="python"`` (three Python
+LeafSystems) and ``"symbolic"`` (the same equations as SymbolicVectorSystems, evaluated in C++;
+drake_smc.microrobot.symbolic), error-controlled radau3 at accuracy 1e-6. scipy: solve_ivp (Radau,
+BDF, LSODA, rtol = atol = 1e-6) on one right-hand side of the 11 stacked states built from the same
+model code (drake_smc.microrobot.model, floats). Accuracy: mean |e_x|, mean |e_z| (on the same 50 ms
+output grid) and ε̂(5 s) of every run against a tight reference (scipy Radau, rtol = atol = 1e-10).
+Table 3.1 data, Permendur, disturbance D, no gradient limit, contact on its loading branch. Each
+timing is the best of --repeat runs (the machine is shared). Run:
+    PYTHONPATH=. python benchmarks/micro_robot.py [--duration 5] [--repeat 3]
 """
 
 import argparse
@@ -21,16 +25,29 @@ from drake_smc.microrobot.diagram import MicroRobotDiagramConfig, make_micro_rob
 from drake_smc.microrobot.model import MicroRobotModel
 from drake_smc.simulation import simulate
 
+#: Drake variants: (implementation, integration scheme, max_step_size s)
+DRAKE_RUNS = (
+    ("python", "radau3", 0.05),
+    ("python", "radau3", 0.01),
+    ("symbolic", "radau3", 0.05),
+    ("symbolic", "radau3", 0.01),
+)
+SCIPY_METHODS = ("Radau", "BDF", "LSODA")
 
-def drake_run(duration: float, accuracy: float, scheme: str, output_period: float):
+
+def drake_run(duration: float, accuracy: float, scheme: str, max_step: float, output_period: float, impl: str):
     cfg = MicroRobotDiagramConfig(
-        duration=duration, gradient_limit="none", contact_memory=False, logging_period=output_period
+        duration=duration,
+        gradient_limit="none",
+        contact_memory=False,
+        logging_period=output_period,
+        implementation=impl,
     )
     diagram, h = make_micro_robot_diagram(cfg)
     out = simulate(
         diagram,
         duration,
-        SimulatorConfig(integration_scheme=scheme, accuracy=accuracy, max_step_size=0.05),
+        SimulatorConfig(integration_scheme=scheme, accuracy=accuracy, max_step_size=max_step),
         check_every_step=False,
     )
     st, ref = (
@@ -40,12 +57,12 @@ def drake_run(duration: float, accuracy: float, scheme: str, output_period: floa
     e = np.vstack([st.data()[0] - ref.data()[0], st.data()[2] - ref.data()[1]])
     integ = out.simulator.get_integrator()
     theta = h["loggers"]["adaptive_state"].FindLog(out.context).data()[-1, -1]
-    return (
-        out.wall_time,
-        integ.get_num_derivative_evaluations(),
-        np.mean(np.abs(e), axis=1),
-        1 / theta,
+    stats = dict(
+        evaluations=integ.get_num_derivative_evaluations(),
+        steps=integ.get_num_steps_taken(),
+        newton_failures=integ.get_num_substep_failures(),
     )
+    return out.wall_time, stats, np.mean(np.abs(e), axis=1), 1 / theta
 
 
 def numpy_closed_loop(cfg: MicroRobotDiagramConfig):
@@ -119,41 +136,64 @@ def scipy_run(duration: float, tol: float, method: str, output_period: float):
     wall = time.perf_counter() - start
     ref = np.array([rhs(t, y0)[1] for t in sol.t]).T
     e = np.vstack([sol.y[0] - ref[0], sol.y[2] - ref[1]])
-    return wall, calls[0], np.mean(np.abs(e), axis=1), 1 / sol.y[-1, -1], sol.status
+    stats = dict(evaluations=calls[0], steps=len(sol.t), status=sol.status)
+    return wall, stats, np.mean(np.abs(e), axis=1), 1 / sol.y[-1, -1]
+
+
+def _deviation(err, eps, ref) -> float:
+    """Largest relative deviation (%) of (mean|e_x|, mean|e_z|, ε̂) from the tight reference."""
+    r_err, r_eps = ref
+    return 100.0 * max(*np.abs(err / r_err - 1.0), abs(eps / r_eps - 1.0))
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--duration", type=float, default=5.0)
     ap.add_argument("--accuracy", type=float, default=1e-6)
-    ap.add_argument(
-        "--output-period", type=float, default=0.05, help="s between logged samples (both)"
-    )
+    ap.add_argument("--repeat", type=int, default=3, help="timings are the best of this many runs")
+    ap.add_argument("--output-period", type=float, default=0.05, help="s between logged samples (both)")
     args = ap.parse_args()
-    d, per = args.duration, args.output_period
-    walls = {}
-    for scheme in ("radau3", "implicit_euler"):
-        wall, n, err, eps = drake_run(d, args.accuracy, scheme, per)
-        walls[f"Drake {scheme}"] = wall
-        print(
-            f"Drake  {scheme:14s} accuracy={args.accuracy:g}: wall {wall:7.3f} s  realtime factor {d / wall:7.2f}  "
-            f"derivative evaluations {n:6d} ({1e6 * wall / n:6.1f} µs each)  mean|e| = ({1e6 * err[0]:.3f}, "
-            f"{1e6 * err[1]:.3f}) µm  ε̂ = {eps:.3f}"
-        )
-    for method in ("Radau", "BDF", "LSODA"):
-        sw, sn, serr, seps, status = scipy_run(d, args.accuracy, method, per)
-        walls[f"scipy {method}"] = sw
-        print(
-            f"scipy  {method:14s} rtol=atol={args.accuracy:g}: wall {sw:7.3f} s  realtime factor {d / sw:7.2f}  "
-            f"rhs evaluations {sn:6d} ({1e6 * sw / sn:6.1f} µs each)  mean|e| = ({1e6 * serr[0]:.3f}, "
-            f"{1e6 * serr[1]:.3f}) µm  ε̂ = {seps:.3f}  (status {status})"
-        )
-    best_drake = min(v for k, v in walls.items() if k.startswith("Drake"))
-    best_scipy = min(v for k, v in walls.items() if k.startswith("scipy"))
+    d, per, acc = args.duration, args.output_period, args.accuracy
+    _, _, r_err, r_eps = scipy_run(d, 1e-10, "Radau", per)
+    ref = (r_err, r_eps)
     print(
-        f"best Drake / best scipy wall-time ratio: {best_drake / best_scipy:.2f} "
-        f"({'Drake faster' if best_drake < best_scipy else 'Drake SLOWER'})"
+        f"reference (scipy Radau rtol=atol=1e-10): mean|e| = ({1e6 * r_err[0]:.4f}, {1e6 * r_err[1]:.4f}) µm  "
+        f"ε̂(end) = {r_eps:.4f}"
     )
+    walls = {}
+    for impl, scheme, hmax in DRAKE_RUNS:
+        runs = [drake_run(d, acc, scheme, hmax, per, impl) for _ in range(max(1, args.repeat))]
+        wall = min(r[0] for r in runs)
+        _, st, err, eps = runs[0]
+        key = f"Drake {impl} {scheme} max_step {hmax:g}"
+        walls[key] = wall
+        n = st["evaluations"]
+        print(
+            f"{key:38s} accuracy={acc:g}: wall {wall:6.3f} s  realtime factor {d / wall:6.1f}  "
+            f"{n:6d} derivative evaluations ({1e6 * wall / n:5.1f} µs each), {st['steps']} steps, "
+            f"{st['newton_failures']} Newton failures  mean|e| = ({1e6 * err[0]:.4f}, {1e6 * err[1]:.4f}) µm  "
+            f"ε̂ = {eps:.4f}  max deviation from reference {_deviation(err, eps, ref):.3f} %"
+        )
+    for method in SCIPY_METHODS:
+        runs = [scipy_run(d, acc, method, per) for _ in range(max(1, args.repeat))]
+        wall = min(r[0] for r in runs)
+        _, st, err, eps = runs[0]
+        key = f"scipy {method}"
+        walls[key] = wall
+        n = st["evaluations"]
+        print(
+            f"{key:38s} rtol=atol={acc:g}: wall {wall:6.3f} s  realtime factor {d / wall:6.1f}  "
+            f"{n:6d} rhs evaluations ({1e6 * wall / n:5.1f} µs each), status {st['status']}  "
+            f"mean|e| = ({1e6 * err[0]:.4f}, {1e6 * err[1]:.4f}) µm  ε̂ = {eps:.4f}  "
+            f"max deviation from reference {_deviation(err, eps, ref):.3f} %"
+        )
+    best_drake = min(walls, key=lambda k: walls[k] if k.startswith("Drake") else math.inf)
+    for method in SCIPY_METHODS:
+        ratio = walls[best_drake] / walls[f"scipy {method}"]
+        print(
+            f"{best_drake} / scipy {method}: wall-time ratio {ratio:.2f} "
+            f"({'Drake faster' if ratio < 1 else 'Drake SLOWER'})"
+        )
 
 
 if __name__ == "__main__":

@@ -21,3 +21,6 @@ experiment: !MicroRobotTracking
   # centre line of a mildly curved vessel (lower wall 0.2 mm sin(2π x / 0.1 m)).
   reference: {speed: 0.01, start_x: 0.001, offset: 0.0}
   permittivity_initial_error: 0.3
+  # AFSMC runs as SymbolicVectorSystems (C++ evaluation, same trajectory as the Python systems to round-off,
+  # tests/test_microrobot_symbolic.py; ~1.7x faster); the backstepping stays Python
+  implementation: symbolic

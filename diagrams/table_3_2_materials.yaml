@@ -11,6 +11,9 @@ experiment: !MicroRobotTracking
   disturbance: true
   gradient_limit: none       # "no limits have been set on the control input" (section 3.4)
   observer: true
+  # AFSMC runs as SymbolicVectorSystems (C++ evaluation, same trajectory as the Python systems to round-off,
+  # tests/test_microrobot_symbolic.py; ~1.7x faster); the backstepping stays Python
+  implementation: symbolic
 sweep:
   axes:
     - {key: experiment.material, values: [permendur, ndfeb35, alfenol, supermalloy, fe3o4]}

@@ -13,6 +13,7 @@ from drake_smc.microrobot.adaptive_smc import AdaptiveSmcConfig
 from drake_smc.microrobot.afsmc import AfsmcConfig
 from drake_smc.microrobot.backstepping import AdaptiveBacksteppingConfig
 from drake_smc.microrobot.diagram import (
+    IMPLEMENTATIONS,
     MicroRobotDiagramConfig,
     ObserverConfig,
     make_micro_robot_diagram,
@@ -109,9 +110,14 @@ class MicroRobotTracking:
     permittivity_initial_error: float = 0.3  # ε̂(0) = (1 + this) ε
     wall_motion: str = "upper"  # "upper" | "symmetric" (see MicroRobotParameters)
     steady_start: float = 1.0  # s: steady-state metrics are taken after this time
+    # "python" (LeafSystems) | "symbolic": AFSMC runs as SymbolicVectorSystems evaluated in C++ (same
+    # equations, contact on its loading branch only; drake_smc.microrobot.symbolic); other controllers
+    # always run as Python LeafSystems
+    implementation: str = "python"
 
     def validate(self) -> None:
         require_choice("material", self.material, MATERIALS)
+        require_choice("implementation", self.implementation, IMPLEMENTATIONS)
         self.controller.validate()
         for name in self.compare_with:
             require_choice("compare_with", name, _CONFIGS)
@@ -142,6 +148,11 @@ class MicroRobotTracking:
             feedback="observer" if self.observer else "true_state",
             observer=ObserverConfig(),
             logging_period=logging_period,
+            **(
+                {"implementation": "symbolic", "contact_memory": False}
+                if self.implementation == "symbolic" and isinstance(controller, AfsmcConfig)
+                else {}
+            ),
         )
 
     def _simulate(self, controller, settings: RunSettings) -> _Run:

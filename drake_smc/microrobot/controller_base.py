@@ -66,7 +66,10 @@ class MicroRobotController(LeafSystem):
         output.SetAtIndex(0, 1.0 / th if th != 0.0 else np.inf)
 
     def DoCalcTimeDerivatives(self, context, derivatives):
-        xh, xd, _, adaptive = self._inputs(context)
+        # the adaptation laws need no desired acceleration: skip evaluating that port
+        xh = self._xh.Eval(context).tolist()
+        xd = self._xd.Eval(context).tolist()
+        adaptive = context.get_continuous_state_vector().CopyToVector().tolist()
         derivatives.get_mutable_vector().SetFromVector(
             self._adaptation(context.get_time(), xh, xd, adaptive)
         )

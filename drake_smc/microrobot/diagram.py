@@ -31,10 +31,12 @@ from drake_smc.microrobot.reference import CentrelineReference, reference_trajec
 from drake_smc.microrobot.symbolic import (
     AFSMC_OUTPUT_SIZES,
     PLANT_OUTPUT_SIZES,
-    TIME_TERMS_SIZE,
+    VESSEL_OUTPUT_SIZES,
     symbolic_afsmc,
+    symbolic_model_terms,
     symbolic_observer,
     symbolic_plant,
+    symbolic_vessel_geometry,
 )
 from drake_smc.validation import (
     as_finite_vector,
@@ -223,45 +225,54 @@ def make_micro_robot_diagram(
 
 
 def _make_symbolic_diagram(cfg: MicroRobotDiagramConfig) -> tuple[Diagram, dict[str, Any]]:
-    """The same loop with plant, observer and AFSMC as SymbolicVectorSystems (C++ evaluation), glued
-    with Multiplexer/Demultiplexer; the handles and loggers have the same names and layouts."""
+    """The same loop with plant, observer and AFSMC as SymbolicVectorSystems (C++ evaluation), the
+    shared model terms in their own stages (vessel terms of t with the wall geometry at the true and
+    at the estimated position; (f, g) at x̂), glued with Multiplexer/Demultiplexer. The handles and
+    loggers have the same names and layouts as the Python implementation's."""
     builder = DiagramBuilder()
     model = MicroRobotModel(cfg.params)
     theta0 = 1.0 / ((1.0 + cfg.permittivity_initial_error) * cfg.params.relative_permittivity)
-    plant = builder.AddNamedSystem("plant", symbolic_plant(model, cfg.initial_state))
-    plant_in = builder.AddNamedSystem("plant_input", Multiplexer([2, 2]))
-    plant_out = builder.AddNamedSystem("plant_output", Demultiplexer(list(PLANT_OUTPUT_SIZES)))
-    builder.Connect(plant_in.get_output_port(), plant.get_input_port())
-    builder.Connect(plant.get_output_port(), plant_out.get_input_port())
-    position, state, vessel = (plant_out.get_output_port(i) for i in range(3))
-    controller = builder.AddNamedSystem(
-        "controller", symbolic_afsmc(model, controller_config(cfg.controller), theta0)
+
+    def add(name, system):
+        return builder.AddNamedSystem(name, system)
+
+    def mux(name, sources):
+        m = add(name, Multiplexer([s.size() for s in sources]))
+        for i, src in enumerate(sources):
+            builder.Connect(src, m.get_input_port(i))
+        return m.get_output_port()
+
+    def demux(name, source, sizes):
+        d = add(name, Demultiplexer(list(sizes)))
+        builder.Connect(source, d.get_input_port())
+        return [d.get_output_port(i) for i in range(len(sizes))]
+
+    plant = add("plant", symbolic_plant(model, cfg.initial_state))
+    position, state = demux("plant_output", plant.get_output_port(), PLANT_OUTPUT_SIZES)
+    shared = add("vessel_geometry", symbolic_vessel_geometry(model))
+    vessel, geometry, est_geometry = demux("vessel_geometry_output", shared.get_output_port(), VESSEL_OUTPUT_SIZES)
+    controller = add("controller", symbolic_afsmc(model, controller_config(cfg.controller), theta0))
+    command, theta, adaptive, surface = demux(
+        "controller_output", controller.get_output_port(), AFSMC_OUTPUT_SIZES
     )
-    ctrl_in = builder.AddNamedSystem("controller_input", Multiplexer([4, 4, 2, TIME_TERMS_SIZE]))
-    builder.Connect(vessel, ctrl_in.get_input_port(3))
-    ctrl_out = builder.AddNamedSystem("controller_output", Demultiplexer(list(AFSMC_OUTPUT_SIZES)))
-    builder.Connect(ctrl_in.get_output_port(), controller.get_input_port())
-    builder.Connect(controller.get_output_port(), ctrl_out.get_input_port())
-    command, theta, adaptive, surface = (ctrl_out.get_output_port(i) for i in range(4))
     traj = reference_trajectory(model, cfg.reference, cfg.duration)
-    source = builder.AddNamedSystem("reference", TrajectorySource(traj, output_derivative_order=2))
-    demux = builder.AddNamedSystem("reference_split", Demultiplexer([4, 2]))
-    builder.Connect(source.get_output_port(), demux.get_input_port())
-    builder.Connect(demux.get_output_port(0), ctrl_in.get_input_port(1))
-    builder.Connect(demux.get_output_port(1), ctrl_in.get_input_port(2))
+    source = add("reference", TrajectorySource(traj, output_derivative_order=2))
+    desired, desired_acc = demux("reference_split", source.get_output_port(), (4, 2))
     applied = add_gradient_limit(builder, command, cfg.gradient_limit, cfg.gradient_bound)
-    builder.Connect(applied, plant_in.get_input_port(0))
     if cfg.disturbance:
         a, w = cfg.disturbance_amplitude, cfg.disturbance_frequency
-        dist = builder.AddNamedSystem("disturbance", Sine([a, a], [w, w], [0.0, np.pi / 2], True))
+        dist = add("disturbance", Sine([a, a], [w, w], [0.0, np.pi / 2], True))
     else:
-        dist = builder.AddNamedSystem("disturbance", ConstantVectorSource(np.zeros(2)))
-    builder.Connect(dist.get_output_port(0), plant_in.get_input_port(1))
+        dist = add("disturbance", ConstantVectorSource(np.zeros(2)))
+    builder.Connect(
+        mux("plant_input", [applied, dist.get_output_port(0), vessel, geometry]),
+        plant.get_input_port(),
+    )
     observer = None
     if cfg.feedback == "observer":
         oc = cfg.observer
         L, g = oc.gain, oc.coefficients
-        observer = builder.AddNamedSystem(
+        observer = add(
             "observer",
             symbolic_observer(
                 model,
@@ -270,16 +281,24 @@ def _make_symbolic_diagram(cfg: MicroRobotDiagramConfig) -> tuple[Diagram, dict[
                 model_based=oc.model_based,
             ),
         )
-        obs_in = builder.AddNamedSystem("observer_input", Multiplexer([2, 2, 1, TIME_TERMS_SIZE]))
-        builder.Connect(vessel, obs_in.get_input_port(3))
-        builder.Connect(position, obs_in.get_input_port(0))
-        builder.Connect(applied, obs_in.get_input_port(1))
-        builder.Connect(theta, obs_in.get_input_port(2))
-        builder.Connect(obs_in.get_output_port(), observer.get_input_port())
         estimate = observer.get_output_port()
     else:
         estimate = state
-    builder.Connect(estimate, ctrl_in.get_input_port(0))
+    builder.Connect(mux("vessel_geometry_input", [position, estimate]), shared.get_input_port())
+    terms = add("model_terms", symbolic_model_terms(model))
+    builder.Connect(
+        mux("model_terms_input", [estimate, vessel, est_geometry]),
+        terms.get_input_port(),
+    )
+    if observer is not None:
+        builder.Connect(
+            mux("observer_input", [position, applied, theta, terms.get_output_port()]),
+            observer.get_input_port(),
+        )
+    builder.Connect(
+        mux("controller_input", [estimate, desired, desired_acc, terms.get_output_port()]),
+        controller.get_input_port(),
+    )
     period = cfg.logging_period
     loggers = {
         "state": LogVectorOutput(state, builder, period),

@@ -214,7 +214,11 @@ class MicroRobotModel:
         return self._fg_val
 
     def g_only(self, t, x, z) -> tuple[float, float]:
-        """(g2, g4) of (3.2.2) alone (cheap: for the adaptation laws)."""
+        """(g2, g4) of (3.2.2) alone (for the adaptation laws). The controller's output has usually
+        just asked ``f_and_g`` at the same (t, x̂): its kept value is reused then."""
+        key = self._fg_key
+        if key and key[0] == t and key[1] == x and key[3] == z:
+            return self._fg_val[2], self._fg_val[3]
         c, s, h1, h2, _, _ = self.geometry(t, x, z)
         g = self.electrostatic_gain(h1, h2)
         return g * s, -g * c
