@@ -6,7 +6,7 @@ random_seed: 0
 simulator:
   # Implicit Euler with error control: the fuzzy boundary layer (r̂/S_a = 1.5e5 1/s) and the observer
   # (poles -845, -15155 1/s) are stiff; radau3 stalled at kinks of the piecewise-linear law, explicit
-  # RK3 needs ~17 µs steps (docs/notes/micro_robot.md).
+  # RK3 needs ~17 µs steps (docs/thesis_notes.md (micro-robot)).
   integration_scheme: implicit_euler
   accuracy: 1.0e-6
   max_step_size: 0.01

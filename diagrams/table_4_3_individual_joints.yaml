@@ -5,7 +5,7 @@ logging_period: 0.002        # s: one sample per control period
 random_seed: 0
 simulator:
   # Fixed-step RK2 at the 2 ms control period: the held torque is constant over each step, the plant
-  # alone is smooth; RMSE equal (to 6 digits) to an error-controlled RK3 (1e-4) run (docs/notes/wam_tracking.md).
+  # alone is smooth; RMSE equal (to 6 digits) to an error-controlled RK3 (1e-4) run (docs/thesis_notes.md (WAM tracking)).
   integration_scheme: runge_kutta2
   max_step_size: 0.002
   use_error_control: false
@@ -17,7 +17,7 @@ experiment: !WamTracking
   thesis_table: "4.3"
   plot_omegas: [0.8]         # the figures of Table 4.4
   nominal: {kind: plant, parameters: thesis}
-  # Our gains (the thesis gives none for ch. 4), justified in docs/notes/wam_tracking.md.
+  # Our gains (the thesis gives none for ch. 4), justified in docs/thesis_notes.md (WAM tracking).
   controller: !Backstepping {k1: [5.0], k2: [5.0]}
 sweep:
   axes:

@@ -4,7 +4,7 @@ duration: 5.236              # s: one full period of the fastest reference (2*pi
 logging_period: 0.002        # s
 random_seed: 0
 simulator:
-  # Fixed-step RK2, 1 ms: error control fights the sig(e_dot)^(1/3) term; why in docs/notes/wam_tracking.md
+  # Fixed-step RK2, 1 ms: error control fights the sig(e_dot)^(1/3) term; why in docs/thesis_notes.md (WAM tracking)
   integration_scheme: runge_kutta2
   max_step_size: 0.001
   use_error_control: false

@@ -60,7 +60,7 @@ def main() -> None:
 
     simulator = Simulator(diagram)
     integrator = simulator.get_mutable_integrator()
-    integrator.set_fixed_step_mode(True)  # see docs/notes/wam_tracking.md for why fixed steps
+    integrator.set_fixed_step_mode(True)  # see docs/thesis_notes.md (WAM tracking) for why fixed steps
     integrator.set_maximum_step_size(1e-3)
     context = simulator.get_mutable_context()
     plant.SetPositions(plant.GetMyMutableContextFromRoot(context), q0)

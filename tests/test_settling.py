@@ -63,7 +63,7 @@ def test_table_5_1_formula_and_ntsm_within_2_percent(x0):
     assert ntsm_settling_time(x0, BETA, P, Q) == pytest.approx(ntsm_thesis, rel=0.02)
     exact = nftsm_settling_time_exact(x0, alpha, BETA, P, Q)
     if x0 == 10.0:
-        # thesis 2.1019 s is 4 % above the exact 2.019 s: a digit typo (docs/notes/terminal_sliding.md)
+        # thesis 2.1019 s is 4 % above the exact 2.019 s: a digit typo (docs/thesis_notes.md (terminal sliding modes))
         assert exact == pytest.approx(2.019, rel=2e-4)
     else:
         assert exact == pytest.approx(actual_thesis, rel=0.02)

@@ -95,7 +95,7 @@ def test_boundary_layer_removes_sgn_chattering():
     # every sample, the boundary layer s/(|s|+ε) does not. Measured after the reaching phase
     # (S(0) = -1, |Ṡ| = K = 5 /s, so reached by 0.2 s) on the moving joint.
     # (In continuous time with fixed-step RK2, sgn instead shows a spurious equilibrium S = -hK,
-    # where the two stages cancel: an integrator artifact, see docs/notes/wam_tracking.md.)
+    # where the two stages cancel: an integrator artifact, see docs/thesis_notes.md (WAM tracking).)
     rates = {}
     for switching in ("sign", "per_joint"):
         logs, _ = _run(BoundaryLayerSmc(eps=0.05, switching=switching), 1.0, control_period=0.002, logging_period=0.002)
@@ -198,7 +198,7 @@ def test_family_rejects_bad_config(changes, message):
         WamTracking(**changes).validate()
 
 
-# -- 500 Hz as a discrete controller (docs/notes/wam_tracking.md, Performance) ------------------
+# -- 500 Hz as a discrete controller (docs/thesis_notes.md (WAM tracking), Performance) ------------------
 def _counted(controller_config, **kw):
     """Run with a call counter on the controller's law kernel; return (logs, diagram, calls)."""
     cfg = WamTrackingDiagramConfig(

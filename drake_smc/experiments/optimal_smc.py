@@ -338,7 +338,7 @@ def _example_tables(example, cases, run_cases, controllers, J, compare, duration
 
     note = (
         f"Ours: J integrated inside the diagram over [0, {duration:g}] s. Thesis values apply to the "
-        "thesis's x(0) over 10 s (otherwise n/a). See docs/notes/optimal_smc.md for why they differ."
+        "thesis's x(0) over 10 s (otherwise n/a). See docs/thesis_notes.md (optimal SMC) for why they differ."
     )
     if example == 1:
         out = []

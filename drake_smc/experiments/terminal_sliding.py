@@ -264,7 +264,7 @@ class SecondOrderNftsmcStudy:
     """System (5.4.7), surface (5.4.8), control (5.4.1) with the boundary layer (ε = 0.01).
 
     ``k`` and ``zeta`` are not given in the thesis; ``zeta`` = the disturbance bound 0.1 and
-    ``k`` = 5 (see docs/notes/terminal_sliding.md: with k = 1 the reaching phase lasts ~6 s).
+    ``k`` = 5 (see docs/thesis_notes.md (terminal sliding modes): with k = 1 the reaching phase lasts ~6 s).
     """
 
     x_initial: list[float] = dc.field(default_factory=lambda: [-0.05, 1.0])

@@ -5,7 +5,7 @@ The terms here are the functions of :mod:`drake_smc.microrobot.forces` divided b
 resolved along the wall normals, inlined with ``math`` on floats because they run thousands of
 times per simulated second; ``tests/test_microrobot_forces.py`` checks them against those functions.
 
-Geometry (Fig. 2.1, ours where the thesis is silent; see docs/notes/micro_robot.md). Frame: x along
+Geometry (Fig. 2.1, ours where the thesis is silent; see docs/thesis_notes.md (micro-robot)). Frame: x along
 the vessel, z up. The lower wall is ``z_w(x) = A sin(2π x/Λ)`` (a mildly curved vessel; A = 0 is
 straight); the nominal centre line is ``z_w(x) + D/2``; ψ = atan(z_w'(x)) is the local slope, i.e.
 the angle between the walls' normal and the z axis (the ψ of 3.2.3). Distances are measured along

@@ -43,7 +43,7 @@ WALL_MOTIONS = ("upper", "symmetric")
 class MicroRobotParameters:
     """Model data of Table 3.1 (defaults) plus the few constants the thesis leaves implicit.
 
-    Fields not in Table 3.1 are marked "(ours)" and explained in docs/notes/micro_robot.md.
+    Fields not in Table 3.1 are marked "(ours)" and explained in docs/thesis_notes.md (micro-robot).
     """
 
     # Blood (Table 3.1)

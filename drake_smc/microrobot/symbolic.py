@@ -19,7 +19,7 @@ non-smooth pieces (``maximum``, ``minimum``, ``where``). With :data:`FLOAT_OPS` 
   CalcTimeDerivatives.
 
 ``MicroRobotDiagramConfig(implementation="symbolic")`` composes them (see
-:mod:`~drake_smc.microrobot.diagram`); ``benchmarks/micro_robot.py`` and docs/notes/micro_robot.md have
+:mod:`~drake_smc.microrobot.diagram`); ``benchmarks/micro_robot.py`` and docs/thesis_notes.md (micro-robot) have
 the measurements.
 """
 

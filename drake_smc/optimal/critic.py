@@ -9,7 +9,7 @@ loop (the controller's derivative callback) does no symbolic work.
 Why compiled code and not ``Expression.Evaluate`` or AutoDiffXd in the loop: for the step-4
 candidate with n+1 = 3 the compiled function costs ≈ 4 µs per call, ``Evaluate`` on the 1 + 2m
 expressions ≈ 60 µs and an AutoDiffXd evaluation of ``h`` ≈ 20 µs (measured on this machine,
-see ``docs/notes/optimal_smc.md``).
+see ``docs/thesis_notes.md (optimal SMC)``).
 """
 
 from __future__ import annotations

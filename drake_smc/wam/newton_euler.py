@@ -19,7 +19,7 @@ Backward recursion, ``i = n..1`` (f_{n+1} = τ_{n+1} = 0)::
           + I_i α_i + ω_i × (I_i ω_i)
 
 and the joint torque is the component of the moment ``τ_i`` on the joint axis, ``b_i · τ_i``
-(a step the thesis leaves implicit). See docs/notes/wam_model.md for the differences between
+(a step the thesis leaves implicit). See docs/thesis_notes.md (WAM model) for the differences between
 the algorithm as printed and this implementation (ω̇_i ≡ α_i, the backward-loop index, the
 direction of ``R^{i+1}_i``).
 

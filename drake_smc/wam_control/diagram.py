@@ -19,7 +19,7 @@
   ``sampling = "discrete_controller"`` gives the same sampled closed loop without holds: the law is a
   discrete controller (one periodic update per sample) whose ``sampled_state`` feeds
   ``InverseDynamics``, so τ, τ - G and S depend on discrete state only and are evaluated once per
-  sample (faster; see docs/notes/wam_tracking.md, Performance).
+  sample (faster; see docs/thesis_notes.md (WAM tracking), Performance).
 * Loggers (``LogVectorOutput``): ``state``, ``reference``, ``actuation`` (the saturated τ the
   plant receives), ``effort_without_gravity`` (τ - G) and ``sliding_surface`` (S).
 """

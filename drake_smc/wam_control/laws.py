@@ -188,7 +188,7 @@ def nftsmc_joint(
 # formulas as the ``*_joint`` forms with the gains bound and the exponents precomputed, in one loop
 # (no per-joint call, no ``sig`` dispatch): the NFTSMC law for 4 joints costs ≈ 2.5 µs, against
 # ≈ 5.2 µs through 4 calls of ``nftsmc_joint`` and ≈ 18 µs as numpy vector code
-# (``benchmarks/wam_tracking.py``; docs/notes/wam_tracking.md, Performance).
+# (``benchmarks/wam_tracking.py``; docs/thesis_notes.md (WAM tracking), Performance).
 # Tests check each against the vector law to 1e-12.
 Kernel = Callable[[list, list], tuple[list, list]]
 

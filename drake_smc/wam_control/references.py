@@ -3,7 +3,7 @@
 The thesis writes ``θ_i = A_i sin(ω_i t)`` and lists each test's initial joint positions; the
 robot starts at rest at those positions, so we read the sinusoid as an offset from them (held
 joints have ``A_i = 0``): the arm starts on the reference position (e(0) = 0) with ė(0) = -A_i ω_i,
-and joint 4 (range -0.9..3.1 rad) stays inside its range. See docs/notes/wam_tracking.md.
+and joint 4 (range -0.9..3.1 rad) stays inside its range. See docs/thesis_notes.md (WAM tracking).
 
 The source is built from Drake's C++ ``Sine`` system, so ``[q_d; q̇_d; q̈_d]`` is analytic (to
 rounding) and no Python runs in the loop (a ``TrajectorySource`` of a ``PiecewisePolynomial`` would
@@ -11,7 +11,7 @@ only approximate a sinusoid). One ``Sine`` of 4n channels gives ``A sin(ωt)``,
 ``Aω sin(ωt + π/2) = Aω cos(ωt)``, ``Aω² sin(ωt + π) = -Aω² sin(ωt)`` and the offsets
 ``θ0 sin(0·t + π/2) = θ0``, and a ``MatrixGain`` adds the offsets: two systems instead of four
 (Sine's three ports, a multiplexer, a constant and an adder), ≈ 1.7 µs less per evaluation,
-evaluated once per sample in the 500 Hz loop (docs/notes/wam_tracking.md, Performance).
+evaluated once per sample in the 500 Hz loop (docs/thesis_notes.md (WAM tracking), Performance).
 """
 
 from __future__ import annotations
