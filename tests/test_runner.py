@@ -11,6 +11,8 @@ from drake_smc.cli import main
 from drake_smc.runner import PARTIAL_MARK, Task, execute_task, make_tasks, run_tasks, write_sweep_summary
 from drake_smc.scenario import load_scenario_file
 
+REPO = Path(__file__).resolve().parent.parent
+
 SWEEP = """\
 description: toy sweep
 chapter: 1
@@ -139,6 +141,19 @@ def test_jobs_2_gives_the_same_numbers_as_jobs_1(tmp_path):
     parallel = run_tasks(make_tasks([sf], tmp_path / "b"), jobs=2)
     assert all(o.status == "ran" for o in parallel), [o.error for o in parallel]
     assert _sweep_numbers(serial) == _sweep_numbers(parallel)  # bit for bit
+    # The same with two of the thesis's scenarios (short runs), every metric bit for bit.
+    real = [load_scenario_file(REPO / "diagrams" / f"{n}.yaml")
+            for n in ("table_5_3_second_order_nftsmc", "table_6_3_example2")]
+    one = run_tasks(make_tasks(real, tmp_path / "c", duration=0.2, quick=True), jobs=1)
+    two = run_tasks(make_tasks(real, tmp_path / "d", duration=0.2, quick=True), jobs=2)
+    assert all(o.status == "ran" for o in one + two), [o.error for o in one + two]
+    assert [_numbers(o.metrics) for o in one] == [_numbers(o.metrics) for o in two]
+
+
+def _numbers(metrics: dict) -> str:
+    """The metrics without the timing ones (wall time, realtime factor, per-call cost)."""
+    timing = ("wall", "realtime", "per_call")
+    return json.dumps({k: v for k, v in metrics.items() if not any(t in k for t in timing)}, sort_keys=True)
 
 
 def test_dask_local_cluster_runs_a_sweep(tmp_path):
