@@ -53,7 +53,7 @@ def _print_outcome_tables(out: Path, scenario_file, outcomes) -> None:
     record = _read_record(run_dir_for(out, scenario_file, scenario_file.points[0]))
     if record:
         for t in record.get("tables", []):
-            print(_table_from_json(t).to_markdown())
+            print(_table_from_json(t).with_differences().to_markdown())
             print()
         scalars = {k: v for k, v in record.get("metrics", {}).items() if isinstance(v, int | float | str)}
         if scalars:

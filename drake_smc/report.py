@@ -137,7 +137,7 @@ def _scenario_section(out: Path, sf: ScenarioFile, outcomes, status) -> list[str
     rec = _read_record(run_dir)
     if rec is not None:
         for t in rec.get("tables", []):
-            lines += [_table_from_json(t).to_markdown(), ""]
+            lines += [_table_from_json(t).with_differences().to_markdown(), ""]
         if sf.sweep is not None and rec.get("figures"):
             lines += [f"Figures of the first run of the sweep ({sf.points[0].label}); the others are in "
                       f"`{sf.name}/`.", ""]

@@ -31,7 +31,7 @@ matplotlib.use("Agg")
 import numpy as np
 
 import drake_smc
-from drake_smc.experiments.base import ExperimentResult, Table, jsonable
+from drake_smc.experiments.base import ExperimentResult, Table, jsonable, percent_difference
 from drake_smc.scenario import ScenarioFile, ScenarioPoint, dump_scenario, load_scenario_file
 
 PARTIAL_MARK = ".partial-"
@@ -348,20 +348,10 @@ def sweep_table(scenario_file: ScenarioFile, outcomes: Sequence[TaskOutcome]) ->
             if has_thesis[m]:
                 thesis = metrics.get(f"thesis_{m}", float("nan"))
                 row.append(thesis)
-                row.append(_percent_diff(ours, thesis))
+                row.append(percent_difference(ours, thesis))
         rows.append(row)
     return Table(sweep.table.name or scenario_file.name, sweep.table.title or scenario_file.description,
                  columns, rows)
-
-
-def _percent_diff(ours: Any, thesis: Any) -> float:
-    try:
-        ours, thesis = float(ours), float(thesis)
-    except (TypeError, ValueError):
-        return float("nan")
-    if not (np.isfinite(ours) and np.isfinite(thesis)) or thesis == 0:
-        return float("nan")
-    return 100.0 * (ours - thesis) / abs(thesis)
 
 
 def write_sweep_summary(out: Path, scenario_file: ScenarioFile, outcomes: Sequence[TaskOutcome]) -> Path | None:

@@ -62,6 +62,28 @@ class Table:
             lines += ["", self.notes]
         return "\n".join(lines)
 
+    def with_differences(self) -> Table:
+        """This table with a ``"... diff (%)"`` column after every adjacent ``"... ours"`` /
+        ``"... thesis"`` pair: 100 (ours - thesis) / |thesis| where both are numbers."""
+        pairs = [i for i in range(len(self.columns) - 1)
+                 if str(self.columns[i]).endswith(" ours") and str(self.columns[i + 1]).endswith(" thesis")]
+        if not pairs:
+            return self
+        columns: list[str] = []
+        for i, c in enumerate(self.columns):
+            columns.append(c)
+            if i - 1 in pairs:
+                columns.append(str(self.columns[i - 1])[: -len(" ours")] + " diff (%)")
+        rows = []
+        for row in self.rows:
+            out: list[Any] = []
+            for i, v in enumerate(row):
+                out.append(v)
+                if i - 1 in pairs:
+                    out.append(percent_difference(row[i - 1], v))
+            rows.append(out)
+        return Table(self.name, self.title, columns, rows, self.notes)
+
     def to_json(self) -> dict[str, Any]:
         return {
             "name": self.name,
@@ -85,6 +107,17 @@ class ExperimentResult:
     figures: dict[str, Any] = dc.field(default_factory=dict)
     # The composed diagram (one representative, for `drake-smc show` and the report).
     diagram: Any = None
+
+
+def percent_difference(ours: Any, thesis: Any) -> float:
+    """100 (ours - thesis) / |thesis|; NaN unless both are finite numbers and thesis != 0."""
+    try:
+        ours, thesis = float(ours), float(thesis)
+    except (TypeError, ValueError):
+        return float("nan")
+    if not (np.isfinite(ours) and np.isfinite(thesis)) or thesis == 0:
+        return float("nan")
+    return 100.0 * (ours - thesis) / abs(thesis)
 
 
 def _jsonable(v: Any) -> Any:
