@@ -154,9 +154,8 @@ _CSS = """
 body { font-family: -apple-system, Segoe UI, Helvetica, Arial, sans-serif; max-width: 1200px; margin: 2em auto;
        padding: 0 1em; color: #222; line-height: 1.45; }
 table { border-collapse: collapse; margin: 0.8em 0; font-size: 0.9em; }
-th, td { border: 1px solid #bbb; padding: 3px 7px; text-align: right; }
+th, td { border: 1px solid #bbb; padding: 3px 7px; text-align: left; }
 th { background: #eef; }
-td:first-child, th:first-child { text-align: left; }
 img { max-width: 100%; }
 code { background: #f4f4f4; padding: 1px 3px; }
 h2 { border-bottom: 2px solid #446; padding-bottom: 0.2em; margin-top: 2em; }
