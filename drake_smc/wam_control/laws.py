@@ -135,10 +135,10 @@ def ntsmc_acceleration(
     ``s = e + B sig^{p/q}(ė)`` (B = 1/β) and ``v = q̈_d - (q/p) B⁻¹ sig^{2-p/q}(ė) - (K + ργ) sw(s)``,
     i.e. (5.5.3) with A = 0 (the law of 5.4.1 with α = 0). Returns ``(v, s)``.
     """
-    r = p / q
-    s = e + b * sig(e_dot, r)
-    equivalent = (q / p) * sig(e_dot, 2.0 - r) / b
-    return qdd_d - equivalent - (k + rho * gamma) * switching_term(s, eps, switching), s
+    return nftsmc_acceleration(
+        e, e_dot, qdd_d, np.zeros_like(np.asarray(b, dtype=float)), b, k, p, q,
+        rho=rho, gamma=gamma, eps=eps, switching=switching,
+    )
 
 
 def surface_velocity_error(e: np.ndarray, a: np.ndarray, b: np.ndarray, p: int, q: int) -> np.ndarray:
