@@ -209,19 +209,8 @@ def make_micro_robot_diagram(
         loggers["sliding_surface"] = LogVectorOutput(
             controller.GetOutputPort("sliding_surface"), builder, period
         )
-    for name, logger in loggers.items():
-        logger.set_name(f"log_{name}")
-    diagram = builder.Build()
-    diagram.set_name("micro_robot_closed_loop")
-    handles = {
-        "plant": plant,
-        "controller": controller,
-        "observer": observer,
-        "loggers": loggers,
-        "model": model,
-        "trajectory": traj,
-    }
-    return diagram, handles
+    return _build(builder, loggers, plant=plant, controller=controller, observer=observer, model=model,
+                  trajectory=traj)
 
 
 def _make_symbolic_diagram(cfg: MicroRobotDiagramConfig) -> tuple[Diagram, dict[str, Any]]:
@@ -310,16 +299,14 @@ def _make_symbolic_diagram(cfg: MicroRobotDiagramConfig) -> tuple[Diagram, dict[
     }
     if observer is not None:
         loggers["estimated_state"] = LogVectorOutput(estimate, builder, period)
+    return _build(builder, loggers, plant=plant, controller=controller, observer=observer, model=model,
+                  trajectory=traj)
+
+
+def _build(builder: DiagramBuilder, loggers: dict, **handles) -> tuple:
+    """Name the loggers, build the closed loop and return it with its handles (both implementations)."""
     for name, logger in loggers.items():
         logger.set_name(f"log_{name}")
     diagram = builder.Build()
     diagram.set_name("micro_robot_closed_loop")
-    handles = {
-        "plant": plant,
-        "controller": controller,
-        "observer": observer,
-        "loggers": loggers,
-        "model": model,
-        "trajectory": traj,
-    }
-    return diagram, handles
+    return diagram, {**handles, "loggers": loggers}
