@@ -57,10 +57,16 @@ def drake_run(duration: float, accuracy: float, scheme: str, max_step: float, ou
     e = np.vstack([st.data()[0] - ref.data()[0], st.data()[2] - ref.data()[1]])
     integ = out.simulator.get_integrator()
     theta = h["loggers"]["adaptive_state"].FindLog(out.context).data()[-1, -1]
+    summary = dict(integ.GetStatisticsSummary())
     stats = dict(
         evaluations=integ.get_num_derivative_evaluations(),
         steps=integ.get_num_steps_taken(),
         newton_failures=integ.get_num_substep_failures(),
+        # Where the evaluations go: Newton iterations (each evaluates every stage) and the
+        # forward-difference Jacobians (one evaluation per state), which pydrake cannot configure.
+        newton_iterations=summary.get("integrator_num_newton_raphson_iterations", 0),
+        jacobians=summary.get("integrator_num_jacobian_evaluations", 0),
+        jacobian_evaluations=summary.get("integrator_num_derivative_evaluations_for_jacobian", 0),
     )
     return out.wall_time, stats, np.mean(np.abs(e), axis=1), 1 / theta
 
@@ -171,7 +177,9 @@ def main() -> None:
         print(
             f"{key:38s} accuracy={acc:g}: wall {wall:6.3f} s  realtime factor {d / wall:6.1f}  "
             f"{n:6d} derivative evaluations ({1e6 * wall / n:5.1f} µs each), {st['steps']} steps, "
-            f"{st['newton_failures']} Newton failures  mean|e| = ({1e6 * err[0]:.4f}, {1e6 * err[1]:.4f}) µm  "
+            f"{st['newton_failures']} Newton failures, {st['newton_iterations'] / st['steps']:.1f} Newton iterations "
+            f"per step, {st['jacobians']} Jacobians ({st['jacobian_evaluations']} evaluations)  "
+            f"mean|e| = ({1e6 * err[0]:.4f}, {1e6 * err[1]:.4f}) µm  "
             f"ε̂ = {eps:.4f}  max deviation from reference {_deviation(err, eps, ref):.3f} %"
         )
     for method in SCIPY_METHODS:

@@ -102,9 +102,10 @@ def drake_run(
     return best
 
 
-def drake_floor_run(duration: float, *, with_python_free_loop: bool = True, repeat: int = 1):
+def drake_floor_run(duration: float, *, with_python_free_loop: bool = True, with_logs: bool = True, repeat: int = 1):
     """The 500 Hz diagram with no Python at all: the law replaced by a constant commanded
-    acceleration (plant + InverseDynamics + ZOH + limits + reference + the 3 loggers), or
+    acceleration (plant + InverseDynamics + ZOH + limits + reference + the 3 loggers; without the
+    reference and the loggers if not ``with_logs``: the least any controller's diagram can cost), or
     (``with_python_free_loop=False``) the plant alone with a constant torque. Best (wall, CPU) s."""
     sampled = SimulatorConfig(**SAMPLED_KW)
     best = None
@@ -123,9 +124,10 @@ def drake_floor_run(duration: float, *, with_python_free_loop: bool = True, repe
             sat = builder.AddSystem(Saturation(-limits, limits))
             builder.Connect(zoh.get_output_port(), sat.get_input_port())
             builder.Connect(sat.get_output_port(), plant.get_actuation_input_port())
-            ref = builder.AddSystem(make_sinusoid_reference(Q0, AMPS, OMEGA))
-            for port in (plant.get_state_output_port(), sat.get_output_port(), ref.GetOutputPort("desired_state")):
-                LogVectorOutput(port, builder, 2e-3)
+            if with_logs:
+                ref = builder.AddSystem(make_sinusoid_reference(Q0, AMPS, OMEGA))
+                for port in (plant.get_state_output_port(), sat.get_output_port(), ref.GetOutputPort("desired_state")):
+                    LogVectorOutput(port, builder, 2e-3)
         else:
             src = builder.AddSystem(ConstantVectorSource(np.array([0.0, 10.0, 0.0, 0.5])))
             builder.Connect(src.get_output_port(), plant.get_actuation_input_port())
@@ -167,6 +169,14 @@ class NumpyPeer:
 
     def accel(self, x, tau):
         return self.model.forward_dynamics(x[:4], x[4:], tau)
+
+
+def have_pinocchio() -> bool:
+    """Pinocchio is a benchmark-only extra (``pip install -e '.[benchmark]'``); without it the
+    Pinocchio rows are skipped."""
+    import importlib.util
+
+    return importlib.util.find_spec("pinocchio") is not None
 
 
 class PinocchioPeer:
@@ -245,7 +255,7 @@ def _row(name: str, duration: float, wall: float, r: float, ref: float, nfev: in
     )
 
 
-def per_call_costs() -> None:
+def per_call_costs(n: int = 5000) -> None:
     import timeit
 
     from drake_smc.wam_control.controllers import NonsingularFastTerminalSmc
@@ -255,13 +265,13 @@ def per_call_costs() -> None:
     xl, dl = x.tolist(), d.tolist()
     gains = (5.0, 1.0 / 0.2, 10.0, 5, 3, EPS, False)
     a4, b4, k4 = np.full(4, 5.0), np.full(4, 0.2), np.full(4, 10.0)
-    ne, pp = NumpyPeer(), PinocchioPeer()
+    ne = NumpyPeer()
+    pp = PinocchioPeer() if have_pinocchio() else None
     ctrl = NonsingularFastTerminalSmc(a=5.0, b=0.2, k=10.0, num_joints=4, update_period=2e-3)
     ctx = ctrl.CreateDefaultContext()
     ctrl.GetInputPort("estimated_state").FixValue(ctx, x)
     ctrl.GetInputPort("desired_state").FixValue(ctx, d)
     values = ctrl.AllocateDiscreteVariables()
-    n = 5000
     print("per-call cost (µs, best of 5):")
     for label, fn in [
         ("NFTSMC law, 4 joints: laws.nftsmc_joints_kernel", lambda: _KERNEL(xl, dl)),
@@ -277,9 +287,9 @@ def per_call_costs() -> None:
         ("law + reference for the peers (numpy in/out)", lambda: _law(x, 0.3)),
         ("Newton-Euler inverse dynamics (Python)", lambda: ne.torque(x, x[4:])),
         ("Newton-Euler forward dynamics (Python)", lambda: ne.accel(x, x[4:])),
-        ("pinocchio rnea", lambda: pp.torque(x, x[4:])),
-        ("pinocchio aba", lambda: pp.accel(x, x[4:])),
-    ]:
+    ] + (
+        [("pinocchio rnea", lambda: pp.torque(x, x[4:])), ("pinocchio aba", lambda: pp.accel(x, x[4:]))] if pp else []
+    ):
         print(f"  {label:<52s} {min(timeit.repeat(fn, number=n, repeat=5)) / n * 1e6:8.2f}")
 
 
@@ -291,14 +301,15 @@ def sampled_integrator_study(duration: float) -> None:
     )
     _, r_ref, n_ref, c_ref, logs_ref = drake_run(duration, 2e-3, reference)
     t = logs_ref["t"]
-    late = t >= 1.0
+    t_late = min(1.0, 0.5 * duration)  # the steady part: after 1 s (or half a short run)
+    late = t >= t_late
 
     def steady(logs):
         e = logs["state"][0, late] - logs["reference"][0, late]
         return float(rmse(t[late], e[None, :])[0]) * 1e3
 
     print(f"500 Hz mode, accuracy vs a tight reference (RK5, error control 1e-10: RMSE {r_ref * 1e3:.5f} mrad,")
-    print(f"  RMSE after 1 s {steady(logs_ref):.2e} mrad, {n_ref} f-evals, {c_ref:.2f} s CPU):")
+    print(f"  RMSE after {t_late:g} s {steady(logs_ref):.2e} mrad, {n_ref} f-evals, {c_ref:.2f} s CPU):")
     rows = [
         ("RK2 fixed 2 ms (the scenarios')", SAMPLED),
         ("RK3 fixed 2 ms", SimulatorConfig(**{**SAMPLED_KW, "integration_scheme": "runge_kutta3"})),
@@ -315,14 +326,14 @@ def sampled_integrator_study(duration: float) -> None:
         _, r, nfev, cpu, logs = drake_run(duration, 2e-3, config)
         dq = np.max(np.abs(logs["state"][:4] - logs_ref["state"][:4]))
         print(
-            f"  {label:<48s} RMSE {r * 1e3:8.5f} mrad ({100 * (r - r_ref) / r_ref:+7.3f} %)  after 1 s "
+            f"  {label:<48s} RMSE {r * 1e3:8.5f} mrad ({100 * (r - r_ref) / r_ref:+7.3f} %)  after {t_late:g} s "
             f"{steady(logs):.2e} mrad  max|Δq| {dq:.1e} rad  f-evals {nfev:6d}  CPU {cpu:5.2f} s"
         )
     _, r, cpu, logs = discrete_plant_run(duration)
     dq = np.max(np.abs(logs["state"][:4] - logs_ref["state"][:4]))
     print(
         f"  {'discrete MultibodyPlant 2 ms (TAMSI, law feeds it)':<48s} RMSE {r * 1e3:8.5f} mrad "
-        f"({100 * (r - r_ref) / r_ref:+7.3f} %)  after 1 s {steady(logs):.2e} mrad  max|Δq| {dq:.1e} rad  "
+        f"({100 * (r - r_ref) / r_ref:+7.3f} %)  after {t_late:g} s {steady(logs):.2e} mrad  max|Δq| {dq:.1e} rad  "
         f"  (no integrator)  CPU {cpu:5.2f} s"
     )
 
@@ -369,6 +380,7 @@ def main() -> None:
     parser.add_argument("--duration", type=float, default=20.0, help="simulated time, s")
     parser.add_argument("--skip-slow", action="store_true", help="skip the slow Newton-Euler peers")
     parser.add_argument("--repeat", type=int, default=3, help="Drake runs per row (best wall shown)")
+    parser.add_argument("--calls", type=int, default=5000, help="calls per batch in the per-call costs")
     args = parser.parse_args()
     T, rep = args.duration, args.repeat
     print(f"WAM NFTSMC, joint 1, ω = 1 rad/s, {T:g} s simulated (shared machine: timings are noisy)\n")
@@ -389,7 +401,9 @@ def main() -> None:
         if period == 0.0:
             w3, r3, n3, _, _ = drake_run(T, period, CONTINUOUS_EC, log_dt=1e-2, repeat=rep)
             print(_row("Drake (RK3, error control 1e-2, 10 ms log)", T, w3, r3, ref, n3, wall))
-        peers = [PinocchioPeer()] + ([] if args.skip_slow else [NumpyPeer()])
+        peers = ([PinocchioPeer()] if have_pinocchio() else []) + ([] if args.skip_slow else [NumpyPeer()])
+        if not have_pinocchio():
+            print("  (pinocchio not installed: its rows are skipped; pip install -e '.[benchmark]')")
         for peer in peers:
             if period == 0.0:
                 # solve_ivp at the loosest tolerance that matches Drake's RMSE to 1 %.
@@ -411,8 +425,11 @@ def main() -> None:
             print(_sample_row("continuous law + ZeroOrderHold", T, w, c, wall))
             w, c = drake_floor_run(T, repeat=rep)
             print(_sample_row("no Python: constant law, same C++ systems + 3 logs", T, w, c, wall))
+            w, c = drake_floor_run(T, with_logs=False, repeat=rep)
+            print(_sample_row("no Python, no reference, no logs: plant, ID, ZOH, limits", T, w, c, wall))
             w, c = drake_floor_run(T, with_python_free_loop=False, repeat=rep)
             print(_sample_row("plant alone (2 f-evals per sample), constant τ", T, w, c, wall))
+            print(f"  (the goal, 50× real time, allows {2e-3 / 50 * 1e6:.0f} µs per 2 ms sample)")
             w, _, _, c, _ = drake_run(T, period, config, log_diagnostics=True, repeat=rep)
             print(_sample_row("discrete + S and τ - G logged (the scenarios')", T, w, c, wall))
             w, _, _, c, _ = drake_run(T, period, config, log_diagnostics=True, sampling="zero_order_hold", repeat=rep)
@@ -422,7 +439,7 @@ def main() -> None:
             print()
             sampled_integrator_study(T)
             print()
-    per_call_costs()
+    per_call_costs(args.calls)
 
 
 if __name__ == "__main__":
