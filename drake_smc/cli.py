@@ -23,8 +23,9 @@ def _scenario_paths(directory: Path, only: str | None) -> list[Path]:
     paths = sorted(Path(directory).glob("*.yaml"))
     if only:
         patterns = [p.strip() for p in only.split(",") if p.strip()]
-        paths = [p for p in paths if any(fnmatch.fnmatch(p.stem, pat) or fnmatch.fnmatch(p.name, pat)
-                                         for pat in patterns)]
+        paths = [
+            p for p in paths if any(fnmatch.fnmatch(p.stem, pat) or fnmatch.fnmatch(p.name, pat) for pat in patterns)
+        ]
     return paths
 
 
@@ -100,8 +101,9 @@ def _cmd_run(args) -> int:
         print(f"error: {errors[0]}", file=sys.stderr)
         return 2
     out = Path(args.out)
-    outcomes = _run_files(files, out, jobs=args.jobs, scheduler=args.scheduler, duration=args.duration,
-                          quick=args.quick, force=args.force)
+    outcomes = _run_files(
+        files, out, jobs=args.jobs, scheduler=args.scheduler, duration=args.duration, quick=args.quick, force=args.force
+    )
     _print_outcome_tables(out, files[0], outcomes)
     print(f"results in {out / files[0].name}")
     return _report_failures(outcomes)
@@ -152,8 +154,9 @@ def _cmd_reproduce(args) -> int:
             print(f"error: {e}", file=sys.stderr)
         return 2
     out = Path(args.out)
-    outcomes = _run_files(files, out, jobs=args.jobs, scheduler=args.scheduler, duration=args.duration,
-                          quick=args.quick, force=args.force)
+    outcomes = _run_files(
+        files, out, jobs=args.jobs, scheduler=args.scheduler, duration=args.duration, quick=args.quick, force=args.force
+    )
     wall = time.perf_counter() - start
     md, html = write_report(out, files, outcomes, wall)
     ran = sum(o.status == "ran" for o in outcomes)
@@ -188,8 +191,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     def _run_options(p, default_jobs: int) -> None:
         p.add_argument("--out", default="results", help="output folder (default: %(default)s)")
-        p.add_argument("--jobs", type=_positive_int, default=default_jobs,
-                       help="parallel processes (default: %(default)s)")
+        p.add_argument(
+            "--jobs", type=_positive_int, default=default_jobs, help="parallel processes (default: %(default)s)"
+        )
         p.add_argument("--scheduler", help="Dask distributed scheduler address, e.g. tcp://127.0.0.1:8786")
         p.add_argument("--duration", type=_positive_float, help="shorten every run to at most this many s")
         p.add_argument("--quick", action="store_true", help="shrink experiments' internal sweeps (smoke runs)")

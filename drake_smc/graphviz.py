@@ -71,7 +71,7 @@ def to_record_labels(dot: str) -> str:
     """Rewrite Drake's HTML-like labels as record labels (see the module docstring)."""
     out, last = [], 0
     for start, end in _html_label_spans(dot):
-        label, has_ports = _record_label(dot[start + len("label=<"): end - 1])
+        label, has_ports = _record_label(dot[start + len("label=<") : end - 1])
         out.append(dot[last:start])
         out.append(f'label="{label}"' + (", shape=record" if has_ports else ""))
         last = end

@@ -106,8 +106,9 @@ def build_report_markdown(
         wall = sum(o.wall_time for o in outs if o is not None)
         state = "ok" if failed == 0 else f"{failed} failed"
         description = sf.description.replace("|", "\\|")
-        lines.append(f"| [{sf.name}](#{sf.name}) | {sf.chapter} | {len(sf.points)} | {state} | {wall:.1f} | "
-                     f"{description} |")
+        lines.append(
+            f"| [{sf.name}](#{sf.name}) | {sf.chapter} | {len(sf.points)} | {state} | {wall:.1f} | {description} |"
+        )
     notes = notes_by_chapter()
     chapters = sorted({sf.chapter for sf in scenario_files} | set(notes))
     for chapter in chapters:
@@ -121,8 +122,15 @@ def build_report_markdown(
 
 
 def _scenario_section(out: Path, sf: ScenarioFile, outcomes, status) -> list[str]:
-    lines = [f'<a id="{sf.name}"></a>', "", f"### {sf.name}", "", f"{sf.description}  ",
-             f"Scenario file: `{sf.path.name}`" + (f", {len(sf.points)} runs (sweep)" if sf.sweep else ""), ""]
+    lines = [
+        f'<a id="{sf.name}"></a>',
+        "",
+        f"### {sf.name}",
+        "",
+        f"{sf.description}  ",
+        f"Scenario file: `{sf.path.name}`" + (f", {len(sf.points)} runs (sweep)" if sf.sweep else ""),
+        "",
+    ]
     failures = [status.get((sf.name, p.label)) for p in sf.points]
     for p, o in zip(sf.points, failures):
         if o is None or o.status == "failed":
@@ -139,14 +147,19 @@ def _scenario_section(out: Path, sf: ScenarioFile, outcomes, status) -> list[str
         for t in rec.get("tables", []):
             lines += [_table_from_json(t).with_differences().to_markdown(), ""]
         if sf.sweep is not None and rec.get("figures"):
-            lines += [f"Figures of the first run of the sweep ({sf.points[0].label}); the others are in "
-                      f"`{sf.name}/`.", ""]
+            lines += [
+                f"Figures of the first run of the sweep ({sf.points[0].label}); the others are in `{sf.name}/`.",
+                "",
+            ]
         for fig in rec.get("figures", []):
             lines += [f"![{sf.name}: {Path(fig).stem}]({_rel(run_dir / fig, out)})", ""]
         if "diagram.svg" in rec.get("diagram_files", []):
             svg = _rel(run_dir / "diagram.svg", out)
-            lines += [f'<details><summary>Diagram of {sf.name}</summary><img alt="diagram of {sf.name}" '
-                      f'src="{svg}"></details>', ""]
+            lines += [
+                f'<details><summary>Diagram of {sf.name}</summary><img alt="diagram of {sf.name}" '
+                f'src="{svg}"></details>',
+                "",
+            ]
     return lines
 
 

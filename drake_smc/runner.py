@@ -326,9 +326,7 @@ def sweep_table(scenario_file: ScenarioFile, outcomes: Sequence[TaskOutcome]) ->
     by_label = {o.label: o for o in outcomes if o.scenario == scenario_file.name}
     axis_names = [ax.key.split(".")[-1] for ax in sweep.axes]
     metric_names = sweep.table.metrics
-    has_thesis = {
-        m: any(f"thesis_{m}" in (o.metrics or {}) for o in by_label.values()) for m in metric_names
-    }
+    has_thesis = {m: any(f"thesis_{m}" in (o.metrics or {}) for o in by_label.values()) for m in metric_names}
     columns = list(axis_names)
     for m in metric_names:
         if has_thesis[m]:
@@ -350,8 +348,7 @@ def sweep_table(scenario_file: ScenarioFile, outcomes: Sequence[TaskOutcome]) ->
                 row.append(thesis)
                 row.append(percent_difference(ours, thesis))
         rows.append(row)
-    return Table(sweep.table.name or scenario_file.name, sweep.table.title or scenario_file.description,
-                 columns, rows)
+    return Table(sweep.table.name or scenario_file.name, sweep.table.title or scenario_file.description, columns, rows)
 
 
 def write_sweep_summary(out: Path, scenario_file: ScenarioFile, outcomes: Sequence[TaskOutcome]) -> Path | None:

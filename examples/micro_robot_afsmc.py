@@ -33,19 +33,13 @@ def main() -> None:
     plant = builder.AddNamedSystem("plant", MicroRobotPlant(params))
     model = plant.model
     theta0 = 1.0 / (1.3 * params.relative_permittivity)  # ε̂(0) 30 % above the true 77
-    controller = builder.AddNamedSystem(
-        "controller", AdaptiveFuzzySmc(model, AfsmcConfig(), theta0)
-    )
+    controller = builder.AddNamedSystem("controller", AdaptiveFuzzySmc(model, AfsmcConfig(), theta0))
     observer = builder.AddNamedSystem("observer", HighGainObserver(model))
     limit = builder.AddNamedSystem("gradient_limit", GradientScaling(0.08))
     traj = reference_trajectory(model, CentrelineReference(speed=0.01), args.duration)
-    reference = builder.AddNamedSystem(
-        "reference", TrajectorySource(traj, output_derivative_order=2)
-    )
+    reference = builder.AddNamedSystem("reference", TrajectorySource(traj, output_derivative_order=2))
     split = builder.AddNamedSystem("reference_split", Demultiplexer([4, 2]))
-    disturbance = builder.AddNamedSystem(
-        "disturbance", Sine([0.01, 0.01], [4 * np.pi] * 2, [0.0, np.pi / 2], True)
-    )
+    disturbance = builder.AddNamedSystem("disturbance", Sine([0.01, 0.01], [4 * np.pi] * 2, [0.0, np.pi / 2], True))
 
     builder.Connect(reference.get_output_port(), split.get_input_port())
     builder.Connect(split.get_output_port(0), controller.GetInputPort("desired_state"))
@@ -55,12 +49,8 @@ def main() -> None:
     builder.Connect(disturbance.get_output_port(0), plant.get_disturbance_input_port())
     builder.Connect(plant.GetOutputPort("position"), observer.GetInputPort("position"))
     builder.Connect(limit.get_output_port(), observer.GetInputPort("magnetic_gradient"))
-    builder.Connect(
-        controller.GetOutputPort("parameter_estimate"), observer.GetInputPort("parameter_estimate")
-    )
-    builder.Connect(
-        observer.GetOutputPort("estimated_state"), controller.GetInputPort("estimated_state")
-    )
+    builder.Connect(controller.GetOutputPort("parameter_estimate"), observer.GetInputPort("parameter_estimate"))
+    builder.Connect(observer.GetOutputPort("estimated_state"), controller.GetInputPort("estimated_state"))
     x_log = LogVectorOutput(plant.GetOutputPort("state"), builder, 0.005)
     r_log = LogVectorOutput(reference.get_output_port(), builder, 0.005)
     u_log = LogVectorOutput(limit.get_output_port(), builder, 0.005)

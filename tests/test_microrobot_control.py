@@ -16,9 +16,7 @@ from drake_smc.sliding import saturation
 
 IMPLICIT = SimulatorConfig(integration_scheme="implicit_euler", accuracy=1e-6, max_step_size=0.01)
 # fixed 10 µs explicit Euler: each law evaluated once per step and held (scenario fig_3_9)
-FIXED = SimulatorConfig(
-    integration_scheme="explicit_euler", max_step_size=1e-5, use_error_control=False
-)
+FIXED = SimulatorConfig(integration_scheme="explicit_euler", max_step_size=1e-5, use_error_control=False)
 
 
 def test_fuzzy_memberships_conditions_1_to_4():
@@ -29,9 +27,7 @@ def test_fuzzy_memberships_conditions_1_to_4():
     np.testing.assert_allclose(w3, [1, 1, 0.4, 0, 0, 0, 0])
     assert np.all(s * (w1 - w3) >= 0)  # (3.3.14)
     # symmetric breakpoints: U_f = r σ_{S_a}(s) (saturation of 6.3.5)
-    np.testing.assert_allclose(
-        fuzzy_hitting_law(s, 150.0, 0.001, -0.001), 150.0 * saturation(s, 0.001)
-    )
+    np.testing.assert_allclose(fuzzy_hitting_law(s, 150.0, 0.001, -0.001), 150.0 * saturation(s, 0.001))
     # asymmetric breakpoints change the slope on the negative side only
     assert fuzzy_hitting_law(-0.001, 2.0, 0.001, -0.002) == pytest.approx(-1.0)
     with pytest.raises(ValueError, match="s_b"):
@@ -102,11 +98,7 @@ def _chattering(controller):
 
 
 def test_afsmc_control_does_not_chatter_where_smc_does():
-    smc = _chattering(
-        yaml_load_typed(
-            schema=MicroRobotTracking, data="controller: !AdaptiveSmcConfig {}"
-        ).controller
-    )
+    smc = _chattering(yaml_load_typed(schema=MicroRobotTracking, data="controller: !AdaptiveSmcConfig {}").controller)
     afsmc = _chattering(AfsmcConfig())
     for axis in "xz":
         # total variation of the gradient per second: the sgn law switches ±k/a = ±21 mT/m every step
@@ -122,9 +114,7 @@ def test_gradient_stays_within_80_mT_per_m_when_limited(mode):
     bound = 80.0 * (1 + 1e-9)
     if mode == "scaling":
         assert limited["max_gradient_mT_per_m"] <= bound  # Euclidean norm (3.4.1)
-    assert (
-        limited["max_gradient_x_mT_per_m"] <= bound and limited["max_gradient_z_mT_per_m"] <= bound
-    )
+    assert limited["max_gradient_x_mT_per_m"] <= bound and limited["max_gradient_z_mT_per_m"] <= bound
 
 
 def test_unlimited_transient_exceeds_the_mri_bound():
@@ -135,9 +125,7 @@ def test_unlimited_transient_exceeds_the_mri_bound():
 
 
 def test_steady_gradient_experiment_and_bad_config():
-    res = MicroRobotSteadyGradient().run(
-        RunSettings(duration=0.05, simulator=IMPLICIT, logging_period=0.005)
-    )
+    res = MicroRobotSteadyGradient().run(RunSettings(duration=0.05, simulator=IMPLICIT, logging_period=0.005))
     assert res.metrics["balance_as_printed_mT_per_m"] == pytest.approx(34.23, abs=0.01)
     with pytest.raises(ValueError, match="material"):
         MicroRobotTracking(material="gold").validate()

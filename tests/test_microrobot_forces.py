@@ -33,9 +33,7 @@ def test_blood_viscosity_hand_values():
     assert forces.viscosity_shape(10e-6) == pytest.approx(-1.056697, rel=1e-5)
     assert forces.blood_viscosity(10e-6, 0.3, 5e-3) == pytest.approx(0.0182905, rel=1e-5)
     # plasma alone (h_d = 0) in a wide vessel is η_plasma·d²/(d-1.1)²
-    assert forces.blood_viscosity(3e-3, 0.0, 5e-3) == pytest.approx(
-        5e-3 * (3000 / 2998.9) ** 2, rel=1e-9
-    )
+    assert forces.blood_viscosity(3e-3, 0.0, 5e-3) == pytest.approx(5e-3 * (3000 / 2998.9) ** 2, rel=1e-9)
 
 
 def test_reynolds_drag_coefficient_and_drag_force_hand_values():
@@ -59,14 +57,14 @@ def test_pulsatile_flow_and_diameter():
     v = forces.pulsatile_blood_velocity(0.0, 0.0, d0, 0.025, 1.15, 2 * math.pi, math.pi / 2)
     assert v == pytest.approx(0.05375)
     # half-way to the wall: parabolic profile 1 - 0.25
-    assert forces.pulsatile_blood_velocity(
-        0.0, d0 / 4, d0, 0.025, 1.15, 2 * math.pi, math.pi / 2
-    ) == pytest.approx(0.75 * 0.05375)
+    assert forces.pulsatile_blood_velocity(0.0, d0 / 4, d0, 0.025, 1.15, 2 * math.pi, math.pi / 2) == pytest.approx(
+        0.75 * 0.05375
+    )
     # t = 0.5 s: sin(π + π/2) = -1 → V_f (1 - 1.15) < 0 (reversed flow), D = 2.7 mm
     assert forces.vessel_diameter(0.5, 3e-3, 0.1, 2 * math.pi, math.pi / 2) == pytest.approx(2.7e-3)
-    assert forces.pulsatile_blood_velocity(
-        0.5, 0.0, 2.7e-3, 0.025, 1.15, 2 * math.pi, math.pi / 2
-    ) == pytest.approx(-0.00375)
+    assert forces.pulsatile_blood_velocity(0.5, 0.0, 2.7e-3, 0.025, 1.15, 2 * math.pi, math.pi / 2) == pytest.approx(
+        -0.00375
+    )
 
 
 def test_apparent_weight_and_magnetic_force_hand_values():
@@ -91,9 +89,7 @@ def test_contact_force_loading_unloading_hand_values():
     # the branches meet at δ_m and nothing acts without deformation
     assert forces.contact_force(2e-6, k, 2e-6) == pytest.approx(forces.contact_force(2e-6, k, 0.0))
     assert forces.contact_force(-1e-6, k, 2e-6) == 0.0
-    np.testing.assert_allclose(
-        forces.contact_force(np.array([0.0, 1e-6]), k, 0.0), [0.0, 3.124190e-5], rtol=1e-6
-    )
+    np.testing.assert_allclose(forces.contact_force(np.array([0.0, 1e-6]), k, 0.0), [0.0, 3.124190e-5], rtol=1e-6)
 
 
 def test_van_der_waals_force_is_minus_gradient_of_potential():
@@ -102,15 +98,12 @@ def test_van_der_waals_force_is_minus_gradient_of_potential():
     assert f == pytest.approx(2.326681e-11, rel=1e-6)
     # (2.2.16): F = -dV/dh, attraction (V increases with h) -- central difference
     h, dh = 1e-6, 1e-10
-    dv = (
-        forces.van_der_waals_potential(h + dh, R, 4e-19)
-        - forces.van_der_waals_potential(h - dh, R, 4e-19)
-    ) / (2 * dh)
+    dv = (forces.van_der_waals_potential(h + dh, R, 4e-19) - forces.van_der_waals_potential(h - dh, R, 4e-19)) / (
+        2 * dh
+    )
     assert dv == pytest.approx(f, rel=1e-6)
     # floored at the cut-off: finite in contact
-    assert forces.van_der_waals_force(-1e-6, R, 4e-19, 0.4e-9) == forces.van_der_waals_force(
-        0.4e-9, R, 4e-19, 0.4e-9
-    )
+    assert forces.van_der_waals_force(-1e-6, R, 4e-19, 0.4e-9) == forces.van_der_waals_force(0.4e-9, R, 4e-19, 0.4e-9)
 
 
 def test_hays_charge_and_electrostatic_force_hand_values():
@@ -120,9 +113,7 @@ def test_hays_charge_and_electrostatic_force_hand_values():
     # q² / (4π ε ε_0 (r+h)²) at h = 0.65 mm (r + h = 1 mm), ε = 77: 1.86056e-6 N
     assert forces.electrostatic_force(0.65e-3, R, q, 77.0) == pytest.approx(1.860563e-6, rel=1e-6)
     # ∝ 1/ε: what makes (3.2.2) linear in θ = 1/ε
-    assert forces.electrostatic_force(0.65e-3, R, q, 38.5) == pytest.approx(
-        2 * 1.860563e-6, rel=1e-6
-    )
+    assert forces.electrostatic_force(0.65e-3, R, q, 38.5) == pytest.approx(2 * 1.860563e-6, rel=1e-6)
 
 
 def test_normalised_forms_are_forces_over_mass():
@@ -137,14 +128,10 @@ def test_normalised_forms_are_forces_over_mass():
         forces.van_der_waals_force(1e-6, R, 4e-19) / MASS, rel=1e-10
     )
     k = forces.hertz_stiffness(R, 1e9, 0.27, 1e6, 0.45)
-    assert forces.normalised_contact(1e-6, R, RHO, k) == pytest.approx(
-        forces.contact_force(1e-6, k, 0.0) / MASS
-    )
+    assert forces.normalised_contact(1e-6, R, RHO, k) == pytest.approx(forces.contact_force(1e-6, k, 0.0) / MASS)
     q = forces.hays_charge(R)
     coeff = forces.normalised_electrostatic_coefficient(R, RHO, q)
-    assert coeff / (77.0 * 1e-3**2) == pytest.approx(
-        forces.electrostatic_force(0.65e-3, R, q, 77.0) / MASS
-    )
+    assert coeff / (77.0 * 1e-3**2) == pytest.approx(forces.electrostatic_force(0.65e-3, R, q, 77.0) / MASS)
 
 
 def test_model_terms_match_the_force_functions():
@@ -162,14 +149,10 @@ def test_model_terms_match_the_force_functions():
     fd = forces.drag_force([vx - vf, vz], R, 1060.0, eta, beta) / MASS
     assert tm[0:2] == pytest.approx(tuple(fd), rel=1e-9)
     assert tm[2] == pytest.approx(-forces.apparent_weight(V, RHO, 1060.0) / MASS)
-    vdw = (
-        forces.van_der_waals_force(h1, R, 4e-19) - forces.van_der_waals_force(h2, R, 4e-19)
-    ) / MASS
+    vdw = (forces.van_der_waals_force(h1, R, 4e-19) - forces.van_der_waals_force(h2, R, 4e-19)) / MASS
     assert tm[6] == pytest.approx(-vdw, rel=1e-9)  # net attraction towards the nearer (lower) wall
     q = forces.hays_charge(R)
-    el = (
-        forces.electrostatic_force(h1, R, q, 77.0) - forces.electrostatic_force(h2, R, q, 77.0)
-    ) / MASS
+    el = (forces.electrostatic_force(h1, R, q, 77.0) - forces.electrostatic_force(h2, R, q, 77.0)) / MASS
     assert tm[8] == pytest.approx(-el, rel=1e-9)
     # (3.2.2): f + g θ is the passive acceleration, g θ the electrostatic part
     f2, f4, g2, g4 = m.f_and_g(t, x, vx, z, vz)
@@ -184,12 +167,8 @@ def test_materials_of_table_3_3_and_force_balance_3_4_2():
     p = MicroRobotParameters().with_material("ndfeb35")
     assert p.magnetization == 1.23e6 and p.density == pytest.approx(0.95 * 7500 + 75)
     # (3.4.2) as printed gives the thesis's 34.23 mT/m for Permendur; with τ_m it is 36.04 mT/m
-    assert force_balance_gradient(MicroRobotParameters(), with_ratio=False) * 1e3 == pytest.approx(
-        34.23, abs=0.01
-    )
-    assert force_balance_gradient(MicroRobotParameters(), with_ratio=True) * 1e3 == pytest.approx(
-        36.04, abs=0.01
-    )
+    assert force_balance_gradient(MicroRobotParameters(), with_ratio=False) * 1e3 == pytest.approx(34.23, abs=0.01)
+    assert force_balance_gradient(MicroRobotParameters(), with_ratio=True) * 1e3 == pytest.approx(36.04, abs=0.01)
     with pytest.raises(ValueError, match="material"):
         material("unobtainium")
 

@@ -31,9 +31,7 @@ def test_plant_ports_and_derivatives():
         "forces",
     }
     ctx = plant.CreateDefaultContext()
-    np.testing.assert_allclose(
-        ctx.get_continuous_state_vector().CopyToVector(), [0.001, 0, 0.002, 0]
-    )
+    np.testing.assert_allclose(ctx.get_continuous_state_vector().CopyToVector(), [0.001, 0, 0.002, 0])
     plant.get_magnetic_gradient_input_port().FixValue(ctx, [0.0, 0.0])
     m = plant.model
     passive = m.acceleration(0.0, 0.001, 0.0, 0.002, 0.0)
@@ -44,15 +42,11 @@ def test_plant_ports_and_derivatives():
     plant.get_disturbance_input_port().FixValue(ctx, [0.01, -0.02])
     xdot2 = plant.EvalTimeDerivatives(ctx).CopyToVector()
     assert m.a == pytest.approx(0.95 * 1.95e6 / 7865.0)
-    np.testing.assert_allclose(
-        xdot2[[1, 3]] - xdot[[1, 3]], [m.a * 0.01 + 0.01, m.a * 0.036 - 0.02], rtol=1e-12
-    )
+    np.testing.assert_allclose(xdot2[[1, 3]] - xdot[[1, 3]], [m.a * 0.01 + 0.01, m.a * 0.036 - 0.02], rtol=1e-12)
     # forces output: N, the magnetic entry equals τ_m V M ∇B
     f = plant.GetOutputPort("forces").Eval(ctx)
     assert len(f) == len(FORCE_NAMES)
-    assert f[FORCE_NAMES.index("magnetic_z")] == pytest.approx(
-        0.95 * m.params.volume * 1.95e6 * 0.036
-    )
+    assert f[FORCE_NAMES.index("magnetic_z")] == pytest.approx(0.95 * m.params.volume * 1.95e6 * 0.036)
     assert f[FORCE_NAMES.index("apparent_weight_z")] == pytest.approx(-1.198919e-5, rel=1e-6)
     # position is state-only: no direct feedthrough from either input
     assert not plant.HasDirectFeedthrough(0, plant.GetOutputPort("position").get_index())
@@ -61,9 +55,7 @@ def test_plant_ports_and_derivatives():
 
 def _wall_run(gradient_z: float, duration: float):
     builder = DiagramBuilder()
-    plant = builder.AddNamedSystem(
-        "plant", MicroRobotPlant(MicroRobotParameters(centreline_amplitude=0.0))
-    )
+    plant = builder.AddNamedSystem("plant", MicroRobotPlant(MicroRobotParameters(centreline_amplitude=0.0)))
     src = builder.AddNamedSystem("gradient", ConstantVectorSource([0.0, gradient_z]))
     builder.Connect(src.get_output_port(), plant.get_magnetic_gradient_input_port())
     log = LogVectorOutput(plant.GetOutputPort("state"), builder, 1e-4)
@@ -85,15 +77,11 @@ def test_driven_into_the_wall_the_integrator_survives_and_contact_balances():
     assert np.all(np.isfinite(log.data()))
     pen = r - z  # h1 = z - r for the straight vessel
     assert pen.max() > 0  # it did reach the wall
-    assert (
-        pen.max() < 70e-6
-    )  # the Hertz wall (E_w = 1 MPa) stops the impact within r/5 (34 µm seen)
+    assert pen.max() < 70e-6  # the Hertz wall (E_w = 1 MPa) stops the impact within r/5 (34 µm seen)
     # at rest: the contact force balances magnet + apparent weight (N)
     f = flog.data()[:, -1]
     fz = {n: f[i] for i, n in enumerate(FORCE_NAMES)}
-    load = -(
-        fz["magnetic_z"] + fz["apparent_weight_z"] + fz["van_der_waals_z"] + fz["electrostatic_z"]
-    )
+    load = -(fz["magnetic_z"] + fz["apparent_weight_z"] + fz["van_der_waals_z"] + fz["electrostatic_z"])
     assert fz["contact_z"] == pytest.approx(load, rel=1e-3)
     # the unloading memory δ_m is the largest deformation since the last lift-off (it rebounds) ...
     mem = out.context.get_discrete_state_vector().CopyToVector()

@@ -45,8 +45,12 @@ def test_step4_candidate_satisfies_6_4_4():
 
 def test_user_critic_with_nonpolynomial_terms_matches_finite_differences():
     def h(w, x):
-        return (0.5 * (w[0] * x[0] + w[1] * x[1]) ** 2 + 0.25 * w[2] ** 2 * x[0] ** 4
-                + sym.sqrt(1 + w[0] ** 2) * sym.cos(x[1]) ** 2 + sym.exp(-w[1] ** 2) * sym.tanh(x[0]))
+        return (
+            0.5 * (w[0] * x[0] + w[1] * x[1]) ** 2
+            + 0.25 * w[2] ** 2 * x[0] ** 4
+            + sym.sqrt(1 + w[0] ** 2) * sym.cos(x[1]) ** 2
+            + sym.exp(-(w[1] ** 2)) * sym.tanh(x[0])
+        )
 
     critic = Critic(3, 2, h)
     rng = np.random.default_rng(7)
@@ -59,8 +63,11 @@ def test_user_critic_with_nonpolynomial_terms_matches_finite_differences():
 
 def test_compiled_function_equals_drake_evaluate():
     a, b = sym.Variable("a"), sym.Variable("b")
-    exprs = [a**2 * b / 3 - sym.sin(a) * sym.max(a, b), sym.abs(a - b) + sym.min(a, 2 * b) ** 3,
-             sym.log(1 + a**2) + sym.atan2(a, b) - sym.sqrt(b**2 + 1)]
+    exprs = [
+        a**2 * b / 3 - sym.sin(a) * sym.max(a, b),
+        sym.abs(a - b) + sym.min(a, 2 * b) ** 3,
+        sym.log(1 + a**2) + sym.atan2(a, b) - sym.sqrt(b**2 + 1),
+    ]
     fn = compile_expressions(exprs, [np.array([a]), np.array([b])])
     for av, bv in [(1.3, 0.7), (-0.4, 2.0), (0.0, -1.5)]:
         expected = [e.Evaluate({a: av, b: bv}) for e in exprs]
@@ -99,14 +106,16 @@ def test_degenerate_update_does_not_divide_by_zero():
         np.testing.assert_allclose(w_dot, tiny * 2.0 / 1e-9)
     # continuous at the threshold
     s_at = np.array([np.sqrt(1e-9), 0.0])
-    np.testing.assert_allclose(minimum_norm_weight_rate(s_at * (1 + 1e-9), 1.0),
-                               minimum_norm_weight_rate(s_at * (1 - 1e-9), 1.0), rtol=1e-6)
+    np.testing.assert_allclose(
+        minimum_norm_weight_rate(s_at * (1 + 1e-9), 1.0), minimum_norm_weight_rate(s_at * (1 - 1e-9), 1.0), rtol=1e-6
+    )
 
 
 def test_controller_derivatives_stay_finite_when_the_critic_gradient_vanishes():
     # w = 0 makes S = ∂h/∂w = (w·x̄)x̄ + w = 0 exactly.
-    ctrl = OptimalSlidingModeController(c=[], M=5.0, epsilon=0.1, f=lambda x, t: -x[0] ** 3,
-                                        L=lambda x: 0.5 * x[0] ** 2, w0=[0.0, 0.0])
+    ctrl = OptimalSlidingModeController(
+        c=[], M=5.0, epsilon=0.1, f=lambda x, t: -(x[0] ** 3), L=lambda x: 0.5 * x[0] ** 2, w0=[0.0, 0.0]
+    )
     ctx = ctrl.CreateDefaultContext()
     ctrl.SetInitialState(ctx, [0.1])
     ctrl.get_input_port().FixValue(ctx, [0.1])

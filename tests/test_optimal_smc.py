@@ -103,9 +103,10 @@ def test_initial_phi_zeroes_the_surface():
 def test_control_law_reduces_to_the_thesis_closed_forms(example):
     """In the layer, (6.3.8) with v* gives u = ½ Gᵀ∂h/∂x̄: (6.6.12) for Example 1, (6.6.30) for 2."""
     design = example_design(example)
-    drift = (lambda x, t: -x[0] ** 3) if example == 1 else (lambda x, t: -10 * math.sin(x[0]))
-    ctrl = OptimalSlidingModeController(c=design.c, M=design.M, epsilon=design.epsilon, f=drift,
-                                        L=lambda x: 0.5 * x @ x, w0=design.w0)
+    drift = (lambda x, t: -(x[0] ** 3)) if example == 1 else (lambda x, t: -10 * math.sin(x[0]))
+    ctrl = OptimalSlidingModeController(
+        c=design.c, M=design.M, epsilon=design.epsilon, f=drift, L=lambda x: 0.5 * x @ x, w0=design.w0
+    )
     ctx = ctrl.CreateDefaultContext()
     rng = np.random.default_rng(example)
     n = len(design.x0)
@@ -139,8 +140,8 @@ def test_printed_hjb_law_is_the_wrong_root_for_negative_x():
     for x in [0.0, 0.01, 0.3, 2.0]:
         assert hjb_control_example1_as_printed(x) == pytest.approx(hjb_control_example1(x), abs=1e-15)
     for x in [-0.01, -0.3]:
-        assert -x**3 + hjb_control_example1_as_printed(x) < 0  # pushes x further negative
-        assert -x**3 + hjb_control_example1(x) > 0  # the odd solution pulls it back
+        assert -(x**3) + hjb_control_example1_as_printed(x) < 0  # pushes x further negative
+        assert -(x**3) + hjb_control_example1(x) > 0  # the odd solution pulls it back
     # Fig. 6.1's setting: x(0) = 0.01, ζ = 0.01 sin 4πt -> the printed law escapes, ours stays bounded
     _, x_ours, _ = _run_example(1, "hjb", Disturbance(0.01, 0.0), 12.0, x0=[0.01])
     assert abs(x_ours[0]) < 2e-3
@@ -193,8 +194,7 @@ def test_surface_stays_in_the_boundary_layer_under_disturbance():
 def test_weight_update_keeps_value_decreasing_6_4_3(example):
     """Along an undisturbed run, dV/dt (finite differences of the logged critic value) is ≤ 0 and
     equals -L - ¼(Gᵀλ)² of (6.4.3) within the differencing error."""
-    _, _, logs = _run_example(example, "optimal_smc", Disturbance(0.0, 0.0, 1.0), 2.0, TIGHT,
-                              logging_period=0.0005)
+    _, _, logs = _run_example(example, "optimal_smc", Disturbance(0.0, 0.0, 1.0), 2.0, TIGHT, logging_period=0.0005)
     log = logs["critic_value"]
     t, V, Vdot_model = log.sample_times(), log.data()[0], log.data()[1]
     dV = np.gradient(V, t)
@@ -224,9 +224,7 @@ def test_example_family_loads_from_yaml_and_rejects_bad_keys():
 
 
 def test_example_family_quick_run_reports_tables_and_thesis_values():
-    res = OptimalSmcExample(example=1).run(
-        RunSettings(duration=0.2, simulator=NORMAL, logging_period=0.01, quick=True)
-    )
+    res = OptimalSmcExample(example=1).run(RunSettings(duration=0.2, simulator=NORMAL, logging_period=0.01, quick=True))
     assert [t.name for t in res.tables] == ["Table 6.1", "Table 6.2"]
     assert "fig_6_1_states" in res.figures and "fig_6_2_controls" in res.figures
     assert res.metrics["J1_case0_hjb"] < res.metrics["J1_case0_smc"]

@@ -52,8 +52,15 @@ def test_run_writes_every_artifact_and_caches(tmp_path):
     out = tmp_path / "out"
     assert main(["run", str(path), "--out", str(out)]) == 0
     run_dir = out / "single"
-    for name in ["metrics.json", "logs.npz", "position.png", "diagram.dot", "diagram.svg", "scenario.yaml",
-                 "tables.md"]:
+    for name in [
+        "metrics.json",
+        "logs.npz",
+        "position.png",
+        "diagram.dot",
+        "diagram.svg",
+        "scenario.yaml",
+        "tables.md",
+    ]:
         assert (run_dir / name).is_file(), name
     record = json.loads((run_dir / "metrics.json").read_text())
     # x'' + 0.6 x' + 9 x = 0 from x = 1: the analytic value at t = 2 s.
@@ -118,7 +125,11 @@ def _sweep_numbers(outcomes):
 def test_sweep_runs_every_point_and_tables_them(tmp_path):
     sf = load_scenario_file(_write(tmp_path, "sweep.yaml", SWEEP))
     assert [p.label for p in sf.points] == [
-        "zeta=0.1,random_seed=1", "zeta=0.1,random_seed=2", "zeta=0.3,random_seed=1", "zeta=0.3,random_seed=2"]
+        "zeta=0.1,random_seed=1",
+        "zeta=0.1,random_seed=2",
+        "zeta=0.3,random_seed=1",
+        "zeta=0.3,random_seed=2",
+    ]
     out = tmp_path / "out"
     outcomes = run_tasks(make_tasks([sf], out))
     assert all(o.status == "ran" for o in outcomes)
@@ -142,8 +153,10 @@ def test_jobs_2_gives_the_same_numbers_as_jobs_1(tmp_path):
     assert all(o.status == "ran" for o in parallel), [o.error for o in parallel]
     assert _sweep_numbers(serial) == _sweep_numbers(parallel)  # bit for bit
     # The same with two of the thesis's scenarios (short runs), every metric bit for bit.
-    real = [load_scenario_file(REPO / "diagrams" / f"{n}.yaml")
-            for n in ("table_5_3_second_order_nftsmc", "table_6_3_example2")]
+    real = [
+        load_scenario_file(REPO / "diagrams" / f"{n}.yaml")
+        for n in ("table_5_3_second_order_nftsmc", "table_6_3_example2")
+    ]
     one = run_tasks(make_tasks(real, tmp_path / "c", duration=0.2, quick=True), jobs=1)
     two = run_tasks(make_tasks(real, tmp_path / "d", duration=0.2, quick=True), jobs=2)
     assert all(o.status == "ran" for o in one + two), [o.error for o in one + two]
@@ -160,8 +173,9 @@ def test_dask_local_cluster_runs_a_sweep(tmp_path):
     distributed = pytest.importorskip("distributed")
     sf = load_scenario_file(_write(tmp_path, "sweep.yaml", SWEEP))
     serial = run_tasks(make_tasks([sf], tmp_path / "a"))
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
-                                  dashboard_address=None) as cluster:
+    with distributed.LocalCluster(
+        n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None
+    ) as cluster:
         remote = run_tasks(make_tasks([sf], tmp_path / "b"), scheduler=cluster.scheduler_address)
     assert all(o.status == "ran" for o in remote), [o.error for o in remote]
     assert _sweep_numbers(serial) == _sweep_numbers(remote)

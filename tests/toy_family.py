@@ -29,7 +29,7 @@ class ToyOscillator:
             raise ValueError(f"zeta must be in [0, 1), got {self.zeta}")
 
     def run(self, settings: RunSettings) -> ExperimentResult:
-        A = np.array([[0.0, 1.0], [-self.omega**2, -2 * self.zeta * self.omega]])
+        A = np.array([[0.0, 1.0], [-(self.omega**2), -2 * self.zeta * self.omega]])
         builder = DiagramBuilder()
         sys = builder.AddNamedSystem("oscillator", LinearSystem(A, np.zeros((2, 0)), np.eye(2), np.zeros((2, 0))))
         logger = LogVectorOutput(sys.get_output_port(), builder, settings.logging_period)
@@ -49,8 +49,12 @@ class ToyOscillator:
         ax.set_xlabel("time (s)")
         ax.set_ylabel("x (m)")
         return ExperimentResult(
-            metrics={"final_x_m": float(x[0, -1]), "peak_x_m": float(np.max(np.abs(x[0]))),
-                     "thesis_peak_x_m": 1.0, "noise": float(rng.normal())},
+            metrics={
+                "final_x_m": float(x[0, -1]),
+                "peak_x_m": float(np.max(np.abs(x[0]))),
+                "thesis_peak_x_m": 1.0,
+                "noise": float(rng.normal()),
+            },
             tables=[Table("Toy", "oscillator", ["quantity", "value (m)"], [["final x", float(x[0, -1])]])],
             logs={"t": t, "state": x},
             figures={"position": fig},

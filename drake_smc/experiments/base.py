@@ -65,8 +65,11 @@ class Table:
     def with_differences(self) -> Table:
         """This table with a ``"... diff (%)"`` column after every adjacent ``"... ours"`` /
         ``"... thesis"`` pair: 100 (ours - thesis) / |thesis| where both are numbers."""
-        pairs = [i for i in range(len(self.columns) - 1)
-                 if str(self.columns[i]).endswith(" ours") and str(self.columns[i + 1]).endswith(" thesis")]
+        pairs = [
+            i
+            for i in range(len(self.columns) - 1)
+            if str(self.columns[i]).endswith(" ours") and str(self.columns[i + 1]).endswith(" thesis")
+        ]
         if not pairs:
             return self
         columns: list[str] = []

@@ -129,13 +129,9 @@ class MicroRobotTracking:
         require_positive("steady_start", self.steady_start, allow_zero=True)
 
     def parameters(self) -> MicroRobotParameters:
-        return dc.replace(
-            MicroRobotParameters(wall_motion=self.wall_motion).with_material(self.material)
-        )
+        return dc.replace(MicroRobotParameters(wall_motion=self.wall_motion).with_material(self.material))
 
-    def diagram_config(
-        self, controller, duration: float, logging_period: float
-    ) -> MicroRobotDiagramConfig:
+    def diagram_config(self, controller, duration: float, logging_period: float) -> MicroRobotDiagramConfig:
         return MicroRobotDiagramConfig(
             params=self.parameters(),
             controller=controller,
@@ -182,11 +178,7 @@ class MicroRobotTracking:
     def run(self, settings: RunSettings) -> ExperimentResult:
         self.validate()
         main = self._simulate(self.controller, settings)
-        others = [
-            self._simulate(_CONFIGS[name](), settings)
-            for name in self.compare_with
-            if name != main.label
-        ]
+        others = [self._simulate(_CONFIGS[name](), settings) for name in self.compare_with if name != main.label]
         params = self.parameters()
         metrics = self._metrics(main, params)
         for other in others:
@@ -235,14 +227,11 @@ class MicroRobotTracking:
             "max_gradient_x_mT_per_m": float(np.abs(run.applied[0]).max() * 1e3),
             "max_gradient_z_mT_per_m": float(np.abs(run.applied[1]).max() * 1e3),
             "permittivity_true": params.relative_permittivity,
-            "permittivity_initial": (1 + self.permittivity_initial_error)
-            * params.relative_permittivity,
+            "permittivity_initial": (1 + self.permittivity_initial_error) * params.relative_permittivity,
             "permittivity_final": float(1.0 / run.adaptive[-1, -1]),
             "wall_time_s": run.wall_time,
         }
-        m["permittivity_error_percent"] = 100 * (
-            m["permittivity_final"] / m["permittivity_true"] - 1
-        )
+        m["permittivity_error_percent"] = 100 * (m["permittivity_final"] / m["permittivity_true"] - 1)
         if steady.sum() > 2:
             es = mean_abs(t[steady], run.error[:, steady]) * 1e6
             m["steady_mean_error_x_um"], m["steady_mean_error_z_um"] = float(es[0]), float(es[1])
@@ -299,15 +288,11 @@ class MicroRobotTracking:
         # Figs 3.3/3.4: trajectories in the vessel
         fig = Figure(figsize=(8, 4))
         ax = fig.add_subplot()
-        xs = np.linspace(
-            min(r.state[0].min() for r in runs), max(r.state[0].max() for r in runs), 200
-        )
+        xs = np.linspace(min(r.state[0].min() for r in runs), max(r.state[0].max() for r in runs), 200)
         zw = model.A * np.sin(model.kx * xs)
         ax.plot(xs * 1e3, zw * 1e3, color="0.3", label="lower wall")
         ax.plot(xs * 1e3, (zw + model.D) * 1e3, color="0.4", label="upper wall (nominal D)")
-        ax.plot(
-            main.reference[0] * 1e3, main.reference[1] * 1e3, "k--", label="reference (centre line)"
-        )
+        ax.plot(main.reference[0] * 1e3, main.reference[1] * 1e3, "k--", label="reference (centre line)")
         for r in runs:
             ax.plot(r.state[0] * 1e3, r.state[2] * 1e3, label=_LABELS[r.label])
         ax.set_xlabel("x (mm)")
@@ -365,9 +350,7 @@ class MicroRobotTracking:
                 axes[i].set_ylabel(f"u_{axis} = ∇B_{axis} (mT/m)")
         # scale to the signals after the reaching phase (the AFSMC's first ms reaches ~600 mT/m)
         for i in range(2):
-            late = (
-                np.concatenate([r.applied[i, r.t >= min(0.02, 0.5 * r.t[-1])] for r in runs]) * 1e3
-            )
+            late = np.concatenate([r.applied[i, r.t >= min(0.02, 0.5 * r.t[-1])] for r in runs]) * 1e3
             lo, hi = np.percentile(late, [0.5, 99.5]) if late.size else (-1.0, 1.0)
             pad = 0.25 * max(hi - lo, 1.0)
             axes[i].set_ylim(lo - pad, hi + pad)
@@ -456,9 +439,7 @@ class MicroRobotSteadyGradient:
         fig = Figure(figsize=(7, 3.5))
         ax = fig.add_subplot()
         ax.plot(t, uz * 1e3, label="AFSMC u_z")
-        ax.axhline(
-            metrics["balance_with_ratio_mT_per_m"], color="k", ls="--", label="(ρ-ρ_f)g/(τ_m M)"
-        )
+        ax.axhline(metrics["balance_with_ratio_mT_per_m"], color="k", ls="--", label="(ρ-ρ_f)g/(τ_m M)")
         ax.axhline(
             metrics["balance_as_printed_mT_per_m"],
             color="r",

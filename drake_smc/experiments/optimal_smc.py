@@ -1,7 +1,6 @@
 """Chapter 6 experiments: optimal SMC Examples 1-2 (§6.6, Tables 6.1-6.3, Figs 6.1-6.4) and the
 micro-robot tracking case study (§6.7, Table 6.5)."""
 
-
 import dataclasses as dc
 import itertools
 import math
@@ -37,7 +36,10 @@ from drake_smc.validation import as_finite_vector, require_choice, require_posit
 # x < 0, see drake_smc.optimal.comparison). Both are Example 1 only.
 CONTROLLERS = ("smc", "optimal_smc", "hjb", "hjb_as_printed")
 CONTROLLER_LABELS = {
-    "smc": "SMC", "optimal_smc": "Optimal SMC", "hjb": "HJB", "hjb_as_printed": "HJB (6.6.23 as printed)",
+    "smc": "SMC",
+    "optimal_smc": "Optimal SMC",
+    "hjb": "HJB",
+    "hjb_as_printed": "HJB (6.6.23 as printed)",
 }
 _HJB = ("hjb", "hjb_as_printed")
 DIVERGENCE_BOUND = 1e3  # any |state| (x, φ, w, J) beyond this ends a run as diverged
@@ -83,8 +85,14 @@ def example_design(example: int) -> ExampleDesign:
         return ExampleDesign()
     if example == 2:
         return ExampleDesign(
-            x0=[0.01, 0.0], c=[10.0], M=1.0, epsilon=0.01, w0=[20.0, 3.0, 5.75],
-            smc_k=1.0, smc_epsilon=0.01, smc_lambda=[10.0],
+            x0=[0.01, 0.0],
+            c=[10.0],
+            M=1.0,
+            epsilon=0.01,
+            w0=[20.0, 3.0, 5.75],
+            smc_k=1.0,
+            smc_epsilon=0.01,
+            smc_lambda=[10.0],
         )
     raise ValueError(f"example must be 1 or 2, got {example}")
 
@@ -242,9 +250,7 @@ class OptimalSmcExample:
             as_finite_vector(f"experiment.disturbances[{i}]", [d.a, d.b, d.omega])
             require_positive(f"experiment.disturbances[{i}].omega", d.omega)
         if not (0 <= self.figure_case < len(self.cases())):
-            raise ValueError(
-                f"experiment.figure_case must be in [0, {len(self.cases()) - 1}], got {self.figure_case}"
-            )
+            raise ValueError(f"experiment.figure_case must be in [0, {len(self.cases()) - 1}], got {self.figure_case}")
 
     def run(self, settings: RunSettings) -> ExperimentResult:
         self.validate()
@@ -268,8 +274,9 @@ class OptimalSmcExample:
                 key = f"case{i}_{ctrl_name}"
                 cost = handles["cost"]
                 try:
-                    out = simulate(diagram, settings.duration, settings.simulator, context=ctx,
-                                   state_bound=DIVERGENCE_BOUND)
+                    out = simulate(
+                        diagram, settings.duration, settings.simulator, context=ctx, state_bound=DIVERGENCE_BOUND
+                    )
                     J[(i, ctrl_name)] = cost.GetOutputPort("cost").Eval(cost.GetMyContextFromRoot(ctx)).copy()
                     metrics[f"wall_time_s_{key}"] = out.wall_time
                     metrics[f"diverged_at_s_{key}"] = None
@@ -318,12 +325,8 @@ def _ordering_metrics(metrics: dict, J: dict, run_cases: list[int], controllers:
     # (the as-printed HJB law is reported separately; the claim is about the optimal HJB control)
     if len(j1_order) < 2:
         return
-    ok1 = all(
-        J[(i, a)][0] < J[(i, b)][0] for i in run_cases for a, b in itertools.pairwise(j1_order)
-    )
-    ok2 = all(
-        J[(i, a)][1] < J[(i, b)][1] for i in run_cases for a, b in itertools.pairwise(j2_order)
-    )
+    ok1 = all(J[(i, a)][0] < J[(i, b)][0] for i in run_cases for a, b in itertools.pairwise(j1_order))
+    ok2 = all(J[(i, a)][1] < J[(i, b)][1] for i in run_cases for a, b in itertools.pairwise(j2_order))
     metrics["J1_ascending_order"] = " < ".join(j1_order)
     metrics["J1_order_holds_all_cases"] = bool(ok1)
     metrics["J2_ascending_order"] = " < ".join(j2_order)
@@ -378,13 +381,12 @@ def _example_tables(example, cases, run_cases, controllers, J, compare, duration
             t = THESIS_AVERAGE[2][c][k] if compare and len(run_cases) == 5 else float("nan")
             avg += [float(np.mean([J[(i, c)][k] for i in run_cases])), t]
     rows.append(avg)
-    return [Table(name="Table 6.3", title="J1 and J2 for the two controls, Example 2", columns=cols,
-                  rows=rows, notes=note)]
+    return [
+        Table(name="Table 6.3", title="J1 and J2 for the two controls, Example 2", columns=cols, rows=rows, notes=note)
+    ]
 
 
-def _example_figures(
-    example: int, logs: dict, controllers: list[str], case: Disturbance, diverged: dict
-) -> dict:
+def _example_figures(example: int, logs: dict, controllers: list[str], case: Disturbance, diverged: dict) -> dict:
     from matplotlib.figure import Figure
 
     figs = {}
@@ -528,8 +530,12 @@ class OptimalSmcTracking:
             "max_abs_sliding_surface_z": float(np.max(np.abs(logs["sliding_surface_z"]))),
             "J_e1": float(J[0][0]),
             "J_e2": float(J[1][0]),
-            "a1_per_s": k.a1, "a2_per_m": k.a2, "a4_m_per_s2_per_T_per_m": k.a4,
-            "b1_per_s": k.b1, "b2_per_m": k.b2, "b4_m_per_s2_per_T_per_m": k.b4,
+            "a1_per_s": k.a1,
+            "a2_per_m": k.a2,
+            "a4_m_per_s2_per_T_per_m": k.a4,
+            "b1_per_s": k.b1,
+            "b2_per_m": k.b2,
+            "b4_m_per_s2_per_T_per_m": k.b4,
             "apparent_gravity_m_per_s2": k.apparent_gravity,
             "thesis_max_abs_gradient_bound_mT_per_m": 80.0,
         }
@@ -538,17 +544,31 @@ class OptimalSmcTracking:
             title="Details of the simulation study (optimal SMC tracking, simplified micro-robot model)",
             columns=["Quantity", "x axis (S1)", "z axis (S2)", "Thesis"],
             rows=[
-                ["initial abs. position error (µm)", metrics["initial_abs_error_x_um"],
-                 metrics["initial_abs_error_z_um"], "-"],
-                [f"max abs. position error, last {self.final_window:g} s (µm)", metrics["final_abs_error_x_um"],
-                 metrics["final_abs_error_z_um"], "converges (plots only)"],
-                ["max abs. gradient (mT/m)", metrics["max_abs_gradient_x_mT_per_m"],
-                 metrics["max_abs_gradient_z_mT_per_m"], "< 80"],
-                [f"max abs. ū_e, last {self.final_window:g} s (m/s²)",
-                 metrics["final_abs_error_control_x_m_per_s2"],
-                 metrics["final_abs_error_control_z_m_per_s2"], "→ 0"],
-                ["max abs. s (m/s)", metrics["max_abs_sliding_surface_x"], metrics["max_abs_sliding_surface_z"],
-                 "-"],
+                [
+                    "initial abs. position error (µm)",
+                    metrics["initial_abs_error_x_um"],
+                    metrics["initial_abs_error_z_um"],
+                    "-",
+                ],
+                [
+                    f"max abs. position error, last {self.final_window:g} s (µm)",
+                    metrics["final_abs_error_x_um"],
+                    metrics["final_abs_error_z_um"],
+                    "converges (plots only)",
+                ],
+                [
+                    "max abs. gradient (mT/m)",
+                    metrics["max_abs_gradient_x_mT_per_m"],
+                    metrics["max_abs_gradient_z_mT_per_m"],
+                    "< 80",
+                ],
+                [
+                    f"max abs. ū_e, last {self.final_window:g} s (m/s²)",
+                    metrics["final_abs_error_control_x_m_per_s2"],
+                    metrics["final_abs_error_control_z_m_per_s2"],
+                    "→ 0",
+                ],
+                ["max abs. s (m/s)", metrics["max_abs_sliding_surface_x"], metrics["max_abs_sliding_surface_z"], "-"],
                 ["J_e over the run", metrics["J_e1"], metrics["J_e2"], "-"],
             ],
             notes="The thesis's Table 6.5 is a set of plots; the figures here reproduce them. "
@@ -578,10 +598,18 @@ def _tracking_figures(logs: dict) -> dict:
         fig.tight_layout()
         figs[name] = fig
 
-    single("fig_6_5a_position_x", "Position trajectories along x-axis", "x (mm)",
-           [(x[0] * 1e3, "robot", "-"), (xd[0] * 1e3, "reference x_d", "--")])
-    single("fig_6_5b_position_z", "Position trajectories along z-axis", "z (mm)",
-           [(x[2] * 1e3, "robot", "-"), (xd[2] * 1e3, "reference z_d", "--")])
+    single(
+        "fig_6_5a_position_x",
+        "Position trajectories along x-axis",
+        "x (mm)",
+        [(x[0] * 1e3, "robot", "-"), (xd[0] * 1e3, "reference x_d", "--")],
+    )
+    single(
+        "fig_6_5b_position_z",
+        "Position trajectories along z-axis",
+        "z (mm)",
+        [(x[2] * 1e3, "robot", "-"), (xd[2] * 1e3, "reference z_d", "--")],
+    )
     fig = Figure(figsize=(5, 5))
     ax = fig.add_subplot(1, 1, 1)
     ax.plot(x[0] * 1e3, x[2] * 1e3, label="robot")
@@ -594,12 +622,24 @@ def _tracking_figures(logs: dict) -> dict:
     ax.legend()
     fig.tight_layout()
     figs["fig_6_5c_xz_trajectory"] = fig
-    single("fig_6_5d_sliding_surfaces", "The sliding surfaces", "s (m/s)",
-           [(logs["sliding_surface_x"][0], "s_1", "-"), (logs["sliding_surface_z"][0], "s_2", "-")])
-    single("fig_6_5e_gradient_x", "Control input along x-direction", "∇B_x (mT/m)",
-           [(logs["magnetic_gradient"][0] * 1e3, "u_1", "-")])
-    single("fig_6_5f_gradient_z", "Control input along z-direction", "∇B_z (mT/m)",
-           [(logs["magnetic_gradient"][1] * 1e3, "u_2", "-")])
+    single(
+        "fig_6_5d_sliding_surfaces",
+        "The sliding surfaces",
+        "s (m/s)",
+        [(logs["sliding_surface_x"][0], "s_1", "-"), (logs["sliding_surface_z"][0], "s_2", "-")],
+    )
+    single(
+        "fig_6_5e_gradient_x",
+        "Control input along x-direction",
+        "∇B_x (mT/m)",
+        [(logs["magnetic_gradient"][0] * 1e3, "u_1", "-")],
+    )
+    single(
+        "fig_6_5f_gradient_z",
+        "Control input along z-direction",
+        "∇B_z (mT/m)",
+        [(logs["magnetic_gradient"][1] * 1e3, "u_2", "-")],
+    )
     single("fig_6_5g_error_control_x", "Plot of ū_e1", "ū_e1 (m/s²)", [(logs["error_control"][0], "ū_e1", "-")])
     single("fig_6_5h_error_control_z", "Plot of ū_e2", "ū_e2 (m/s²)", [(logs["error_control"][1], "ū_e2", "-")])
     return figs

@@ -15,9 +15,7 @@ from drake_smc.validation import as_finite_vector, require_positive
 @dc.dataclass
 class AdaptiveSmcConfig:
     surface_slope: list[float] = dc.field(default_factory=lambda: [15.0, 15.0])  # λ, 1/s
-    hitting_gain: list[float] = dc.field(
-        default_factory=lambda: [5.0, 5.0]
-    )  # k_1, k_2 (Table 3.1), m/s²
+    hitting_gain: list[float] = dc.field(default_factory=lambda: [5.0, 5.0])  # k_1, k_2 (Table 3.1), m/s²
     gamma: float = 10.0  # γ, same units as AfsmcConfig.gamma (ours; see the notes)
 
     def validate(self) -> None:
@@ -63,7 +61,5 @@ class AdaptiveSmc(MicroRobotController):
         return [self._gamma * (s1 * g2 + s2 * g4)]
 
     def CalcSlidingSurface(self, context, output):
-        s1, s2, _, _ = self._surfaces(
-            self._xh.Eval(context).tolist(), self._xd.Eval(context).tolist()
-        )
+        s1, s2, _, _ = self._surfaces(self._xh.Eval(context).tolist(), self._xd.Eval(context).tolist())
         output.SetFromVector([s1, s2])

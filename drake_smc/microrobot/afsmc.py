@@ -51,9 +51,7 @@ class AfsmcConfig:
     gamma: float = 2000.0  # γ of (3.3.11), s⁴/m² (ours; Table 3.1's 1e13 is in unstated units)
     s_a: float = 0.001  # S_a, m/s
     s_b: float = -0.001  # S_b, m/s
-    fuzzy_initial: list[float] = dc.field(
-        default_factory=lambda: [150.0, 150.0]
-    )  # r̂_1(0), r̂_2(0), m/s²
+    fuzzy_initial: list[float] = dc.field(default_factory=lambda: [150.0, 150.0])  # r̂_1(0), r̂_2(0), m/s²
 
     def validate(self) -> None:
         lam = as_finite_vector("surface_slope", self.surface_slope, 2)
@@ -110,7 +108,5 @@ class AdaptiveFuzzySmc(MicroRobotController):
         ]
 
     def CalcSlidingSurface(self, context, output):
-        s1, s2, _, _ = self._surfaces(
-            self._xh.Eval(context).tolist(), self._xd.Eval(context).tolist()
-        )
+        s1, s2, _, _ = self._surfaces(self._xh.Eval(context).tolist(), self._xd.Eval(context).tolist())
         output.SetFromVector([s1, s2])

@@ -65,7 +65,5 @@ class AdaptiveBackstepping(MicroRobotController):
         return [self._gamma * (z2 * g2 + z4 * g4)]
 
     def CalcBacksteppingError(self, context, output):
-        _, _, z2, _, _, z4 = self._z2(
-            self._xh.Eval(context).tolist(), self._xd.Eval(context).tolist()
-        )
+        _, _, z2, _, _, z4 = self._z2(self._xh.Eval(context).tolist(), self._xd.Eval(context).tolist())
         output.SetFromVector([z2, z4])

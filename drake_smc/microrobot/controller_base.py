@@ -31,9 +31,7 @@ class MicroRobotController(LeafSystem):
         self._ad = self.DeclareVectorInputPort("desired_acceleration", 2)
         n = len(adaptive_initial)
         self._theta_i = n - 1
-        self._index = self.DeclareContinuousState(
-            BasicVector(np.asarray(adaptive_initial, float)), 0, 0, n
-        )
+        self._index = self.DeclareContinuousState(BasicVector(np.asarray(adaptive_initial, float)), 0, 0, n)
         state_only = {self.all_state_ticket()}
         self.DeclareVectorOutputPort("magnetic_gradient", 2, self.CalcMagneticGradient)
         self.DeclareVectorOutputPort(
@@ -70,9 +68,7 @@ class MicroRobotController(LeafSystem):
         xh = self._xh.Eval(context).tolist()
         xd = self._xd.Eval(context).tolist()
         adaptive = context.get_continuous_state_vector().CopyToVector().tolist()
-        derivatives.get_mutable_vector().SetFromVector(
-            self._adaptation(context.get_time(), xh, xd, adaptive)
-        )
+        derivatives.get_mutable_vector().SetFromVector(self._adaptation(context.get_time(), xh, xd, adaptive))
 
     # errors (3.2.5)-(3.2.6) -----------------------------------------------------------------
     @staticmethod

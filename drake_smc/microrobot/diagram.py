@@ -61,9 +61,7 @@ def controller_config(spec: str | ControllerConfig) -> ControllerConfig:
         require_choice("controller", spec, CONTROLLER_NAMES)
         return CONTROLLER_NAMES[spec]()
     if not isinstance(spec, AfsmcConfig | AdaptiveSmcConfig | AdaptiveBacksteppingConfig):
-        raise ValueError(
-            f"controller: expected one of {sorted(CONTROLLER_NAMES)} or a controller config, got {spec!r}"
-        )
+        raise ValueError(f"controller: expected one of {sorted(CONTROLLER_NAMES)} or a controller config, got {spec!r}")
     return spec
 
 
@@ -115,8 +113,7 @@ class MicroRobotDiagramConfig:
         if self.implementation == "symbolic":
             if not isinstance(controller_config(self.controller), AfsmcConfig):
                 raise ValueError(
-                    "implementation 'symbolic' supports the controller 'afsmc' only, got "
-                    f"{self.controller!r}"
+                    f"implementation 'symbolic' supports the controller 'afsmc' only, got {self.controller!r}"
                 )
             if self.contact_memory:
                 raise ValueError(
@@ -149,9 +146,7 @@ def make_micro_robot_diagram(
     # separate model instances: each keeps its own per-time cache
     ctrl_model = model  # shared: plant, controller and observer reuse its per-time cache
     theta0 = 1.0 / ((1.0 + cfg.permittivity_initial_error) * cfg.params.relative_permittivity)
-    controller = builder.AddNamedSystem(
-        "controller", make_controller(ctrl_model, cfg.controller, theta0)
-    )
+    controller = builder.AddNamedSystem("controller", make_controller(ctrl_model, cfg.controller, theta0))
     traj = reference_trajectory(model, cfg.reference, cfg.duration)
     source = builder.AddNamedSystem("reference", TrajectorySource(traj, output_derivative_order=2))
     demux = builder.AddNamedSystem("reference_split", Demultiplexer([4, 2]))
@@ -174,9 +169,7 @@ def make_micro_robot_diagram(
         oc = cfg.observer
         observer = builder.AddNamedSystem(
             "observer",
-            HighGainObserver(
-                model, oc.gain, oc.coefficients, oc.initial_estimate, model_based=oc.model_based
-            ),
+            HighGainObserver(model, oc.gain, oc.coefficients, oc.initial_estimate, model_based=oc.model_based),
         )
         builder.Connect(plant.GetOutputPort("position"), observer.GetInputPort("position"))
         builder.Connect(applied, observer.GetInputPort("magnetic_gradient"))
@@ -184,33 +177,22 @@ def make_micro_robot_diagram(
             controller.GetOutputPort("parameter_estimate"),
             observer.GetInputPort("parameter_estimate"),
         )
-        builder.Connect(
-            observer.GetOutputPort("estimated_state"), controller.GetInputPort("estimated_state")
-        )
+        builder.Connect(observer.GetOutputPort("estimated_state"), controller.GetInputPort("estimated_state"))
     else:
         builder.Connect(plant.GetOutputPort("state"), controller.GetInputPort("estimated_state"))
     period = cfg.logging_period
     loggers = {
         "state": LogVectorOutput(plant.GetOutputPort("state"), builder, period),
         "reference": LogVectorOutput(source.get_output_port(), builder, period),
-        "commanded_gradient": LogVectorOutput(
-            controller.GetOutputPort("magnetic_gradient"), builder, period
-        ),
+        "commanded_gradient": LogVectorOutput(controller.GetOutputPort("magnetic_gradient"), builder, period),
         "applied_gradient": LogVectorOutput(applied, builder, period),
-        "adaptive_state": LogVectorOutput(
-            controller.GetOutputPort("adaptive_state"), builder, period
-        ),
+        "adaptive_state": LogVectorOutput(controller.GetOutputPort("adaptive_state"), builder, period),
     }
     if observer is not None:
-        loggers["estimated_state"] = LogVectorOutput(
-            observer.GetOutputPort("estimated_state"), builder, period
-        )
+        loggers["estimated_state"] = LogVectorOutput(observer.GetOutputPort("estimated_state"), builder, period)
     if controller.HasOutputPort("sliding_surface"):
-        loggers["sliding_surface"] = LogVectorOutput(
-            controller.GetOutputPort("sliding_surface"), builder, period
-        )
-    return _build(builder, loggers, plant=plant, controller=controller, observer=observer, model=model,
-                  trajectory=traj)
+        loggers["sliding_surface"] = LogVectorOutput(controller.GetOutputPort("sliding_surface"), builder, period)
+    return _build(builder, loggers, plant=plant, controller=controller, observer=observer, model=model, trajectory=traj)
 
 
 def _make_symbolic_diagram(cfg: MicroRobotDiagramConfig) -> tuple[Diagram, dict[str, Any]]:
@@ -241,9 +223,7 @@ def _make_symbolic_diagram(cfg: MicroRobotDiagramConfig) -> tuple[Diagram, dict[
     shared = add("vessel_geometry", symbolic_vessel_geometry(model))
     vessel, geometry, est_geometry = demux("vessel_geometry_output", shared.get_output_port(), VESSEL_OUTPUT_SIZES)
     controller = add("controller", symbolic_afsmc(model, controller_config(cfg.controller), theta0))
-    command, theta, adaptive, surface = demux(
-        "controller_output", controller.get_output_port(), AFSMC_OUTPUT_SIZES
-    )
+    command, theta, adaptive, surface = demux("controller_output", controller.get_output_port(), AFSMC_OUTPUT_SIZES)
     traj = reference_trajectory(model, cfg.reference, cfg.duration)
     source = add("reference", TrajectorySource(traj, output_derivative_order=2))
     desired, desired_acc = demux("reference_split", source.get_output_port(), (4, 2))
@@ -299,8 +279,7 @@ def _make_symbolic_diagram(cfg: MicroRobotDiagramConfig) -> tuple[Diagram, dict[
     }
     if observer is not None:
         loggers["estimated_state"] = LogVectorOutput(estimate, builder, period)
-    return _build(builder, loggers, plant=plant, controller=controller, observer=observer, model=model,
-                  trajectory=traj)
+    return _build(builder, loggers, plant=plant, controller=controller, observer=observer, model=model, trajectory=traj)
 
 
 def _build(builder: DiagramBuilder, loggers: dict, **handles) -> tuple:

@@ -48,11 +48,7 @@ def drag_force(relative_velocity, radius, fluid_density, viscosity, beta) -> np.
 
 
 def _diameter_um(diameter):
-    return (
-        np.asarray(diameter, dtype=float) * 1e6
-        if isinstance(diameter, list | tuple)
-        else diameter * 1e6
-    )
+    return np.asarray(diameter, dtype=float) * 1e6 if isinstance(diameter, list | tuple) else diameter * 1e6
 
 
 def relative_viscosity_045(diameter):
@@ -80,9 +76,7 @@ def blood_viscosity(diameter, hematocrit, plasma_viscosity: float):
     return plasma_viscosity * g * (1.0 + (relative_viscosity_045(diameter) - 1.0) * g * shape)
 
 
-def vessel_diameter(
-    t, diameter: float, pulse_amplitude: float, angular_frequency: float, phase: float
-):
+def vessel_diameter(t, diameter: float, pulse_amplitude: float, angular_frequency: float, phase: float):
     """D(t) = D (1 + 0.1 sin(w_f t + φ_f)) (2.2.10), with the 0.1 as ``pulse_amplitude``; m."""
     return diameter * (1.0 + pulse_amplitude * np.sin(angular_frequency * t + phase))
 
@@ -118,9 +112,7 @@ def apparent_weight(volume, density, fluid_density, gravity: float = 9.81):
 
 
 # ---- contact (2.2.12)-(2.2.14) ---------------------------------------------------------------
-def hertz_stiffness(
-    radius, robot_youngs_modulus, robot_poisson_ratio, wall_youngs_modulus, wall_poisson_ratio
-):
+def hertz_stiffness(radius, robot_youngs_modulus, robot_poisson_ratio, wall_youngs_modulus, wall_poisson_ratio):
     """k = (4√r/3) / ((1-σ_p²)/E_p + (1-σ_w²)/E_w) (2.2.13), N/m^1.5.
 
     The thesis prints ``4√3/3``; that has units of Pa, not N/m^1.5. Hertz's sphere-on-plane law
@@ -188,9 +180,7 @@ def electrostatic_force(distance, radius, charge, relative_permittivity):
     The gap is floored at 0 (the force keeps its contact value under penetration).
     """
     gap = np.maximum(distance, 0.0)
-    return charge**2 / (
-        4.0 * math.pi * relative_permittivity * VACUUM_PERMITTIVITY * (radius + gap) ** 2
-    )
+    return charge**2 / (4.0 * math.pi * relative_permittivity * VACUUM_PERMITTIVITY * (radius + gap) ** 2)
 
 
 # ---- magnetic (2.2.19) -----------------------------------------------------------------------
@@ -203,9 +193,7 @@ def magnetic_force(gradient, volume, ferromagnetic_ratio, magnetization) -> np.n
 
 
 # ---- normalised forms (3.2.3)-(3.2.4): accelerations, m/s² ----------------------------------
-def normalised_drag(
-    relative_velocity, radius, density, fluid_density, viscosity, beta
-) -> np.ndarray:
+def normalised_drag(relative_velocity, radius, density, fluid_density, viscosity, beta) -> np.ndarray:
     """F_dn of (3.2.3)-(3.2.4): the drag acceleration (m/s²), written term by term as the thesis does.
 
     -(9η/(2r²βρ) |w| + 3ρ_f/(20rβ²ρ) |w|² + 9ρ_f/(4rβ²ρ) |w|²/(1 + √(2ρ_f r|w|/(βη)))) (cos φ, sin φ),
@@ -239,9 +227,4 @@ def normalised_van_der_waals(distance, radius, density, hamaker_constant, cutoff
 
 def normalised_contact(deformation, radius, density, stiffness):
     """3k/(4π r³ ρ) δ^{3/2} H(δ) of (3.2.3) (loading branch), m/s², away from the wall."""
-    return (
-        3.0
-        * stiffness
-        / (4.0 * math.pi * radius**3 * density)
-        * np.maximum(deformation, 0.0) ** 1.5
-    )
+    return 3.0 * stiffness / (4.0 * math.pi * radius**3 * density) * np.maximum(deformation, 0.0) ** 1.5

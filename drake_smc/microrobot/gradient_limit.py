@@ -57,8 +57,6 @@ def add_gradient_limit(
     if mode == "scaling":
         limiter = builder.AddNamedSystem("gradient_limit", GradientScaling(bound))
     else:
-        limiter = builder.AddNamedSystem(
-            "gradient_limit", Saturation([-bound, -bound], [bound, bound])
-        )
+        limiter = builder.AddNamedSystem("gradient_limit", Saturation([-bound, -bound], [bound, bound]))
     builder.Connect(command, limiter.get_input_port(0))
     return limiter.get_output_port(0)

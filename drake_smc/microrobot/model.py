@@ -35,9 +35,7 @@ class MicroRobotModel:
         self.mass = p.mass
         self.theta = 1.0 / p.relative_permittivity  # the uncertain parameter θ = 1/ε (3.2.2)
         self.a = p.actuation_gain  # (m/s²)/(T/m)
-        self.weight_acc = (
-            -forces.apparent_weight(p.volume, p.density, p.blood_density, p.gravity) / self.mass
-        )
+        self.weight_acc = -forces.apparent_weight(p.volume, p.density, p.blood_density, p.gravity) / self.mass
         self.stiffness = float(
             forces.hertz_stiffness(
                 p.radius,
@@ -50,9 +48,7 @@ class MicroRobotModel:
         self.contact_acc = self.stiffness / self.mass  # (m/s²)/m^1.5
         self.charge = forces.hays_charge(p.radius)
         # F_eln = el_coeff / (ε (r+h)²) along n: el_coeff is θ-free (the g of 3.2.2 carries it)
-        self.el_coeff = float(
-            forces.normalised_electrostatic_coefficient(p.radius, p.density, self.charge)
-        )
+        self.el_coeff = float(forces.normalised_electrostatic_coefficient(p.radius, p.density, self.charge))
         self.vdw_coeff = p.hamaker_constant / (8.0 * math.pi * p.radius**2 * p.density)
         self.vdw_cutoff = p.vdw_cutoff
         self.D = p.vessel_diameter
@@ -137,9 +133,7 @@ class MicroRobotModel:
         wx, wz = vx - vf * c, vz - vf * s
         speed = math.sqrt(wx * wx + wz * wz)
         sqrt_re = math.sqrt(self.c_sqrt * speed / (beta * eta))
-        per_speed = self.c_stokes * eta / beta + (
-            self.c_quad + self.c_re / (1.0 + sqrt_re)
-        ) * speed / (beta * beta)
+        per_speed = self.c_stokes * eta / beta + (self.c_quad + self.c_re / (1.0 + sqrt_re)) * speed / (beta * beta)
         return -per_speed * wx, -per_speed * wz, vf
 
     def wall_attraction(self, h: float) -> float:

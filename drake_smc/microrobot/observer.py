@@ -35,9 +35,7 @@ class HighGainObserver(LeafSystem):
         require_positive("observer gain L", gain)
         g = as_finite_vector("observer coefficients (g1, g2, g3, g4)", coefficients, 4)
         if (g >= 0).any():
-            raise ValueError(
-                f"observer coefficients must all be < 0 (Hurwitz error dynamics), got {g.tolist()}"
-            )
+            raise ValueError(f"observer coefficients must all be < 0 (Hurwitz error dynamics), got {g.tolist()}")
         self.model = model
         self._k = (gain * g[0], gain**2 * g[1], gain * g[2], gain**2 * g[3])
         self._model_based = model_based

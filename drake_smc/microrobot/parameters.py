@@ -147,9 +147,7 @@ class MicroRobotParameters:
             require_positive(name, getattr(self, name), allow_zero=True)
         require_in_range("hematocrit", self.hematocrit, 0.0, 1.0, closed="[)")
         require_in_range("ferromagnetic_ratio", self.ferromagnetic_ratio, 0.0, 1.0, closed="(]")
-        require_in_range(
-            "diameter_pulse_amplitude", self.diameter_pulse_amplitude, 0.0, 1.0, closed="[)"
-        )
+        require_in_range("diameter_pulse_amplitude", self.diameter_pulse_amplitude, 0.0, 1.0, closed="[)")
         require_in_range("robot_poisson_ratio", self.robot_poisson_ratio, -1.0, 0.5, closed="(]")
         require_in_range("wall_poisson_ratio", self.wall_poisson_ratio, -1.0, 0.5, closed="(]")
         require_in_range("unloading_exponent", self.unloading_exponent, 1.5, 2.5)
@@ -163,6 +161,4 @@ class MicroRobotParameters:
                 f"{1e6 * self.minimum_diameter:.4g} µm"
             )
         if self.vessel_diameter * 1e6 <= 1.1:
-            raise ValueError(
-                "vessel_diameter must exceed 1.1 µm (the viscosity law (2.2.6) is singular there)"
-            )
+            raise ValueError("vessel_diameter must exceed 1.1 µm (the viscosity law (2.2.6) is singular there)")

@@ -59,9 +59,7 @@ class MicroRobotPlant(LeafSystem):
             self.DeclarePerStepDiscreteUpdateEvent(self._update_contact_memory)
         state_only = {self.all_state_ticket()}
         self.DeclareStateOutputPort("state", self._state_index)
-        self.DeclareVectorOutputPort(
-            "position", 2, self.CalcPosition, prerequisites_of_calc=state_only
-        )
+        self.DeclareVectorOutputPort("position", 2, self.CalcPosition, prerequisites_of_calc=state_only)
         self.DeclareVectorOutputPort("forces", len(FORCE_NAMES), self.CalcForces)
         self._a = self.model.a
         self.set_name("micro_robot")
@@ -92,9 +90,7 @@ class MicroRobotPlant(LeafSystem):
     def DoCalcTimeDerivatives(self, context, derivatives):
         x, vx, z, vz = context.get_continuous_state_vector().CopyToVector().tolist()
         ux, uz = self._grad.Eval(context).tolist()
-        ax, az = self.model.acceleration(
-            context.get_time(), x, vx, z, vz, *self._memory_values(context)
-        )
+        ax, az = self.model.acceleration(context.get_time(), x, vx, z, vz, *self._memory_values(context))
         ax += self._a * ux
         az += self._a * uz
         if self._dist.HasValue(context):

@@ -38,14 +38,10 @@ def reference_samples(model: MicroRobotModel, ref: CentrelineReference, t) -> np
     return np.vstack([x, z, v, dz, np.zeros_like(t), ddz])
 
 
-def reference_trajectory(
-    model: MicroRobotModel, ref: CentrelineReference, duration: float
-) -> PiecewisePolynomial:
+def reference_trajectory(model: MicroRobotModel, ref: CentrelineReference, duration: float) -> PiecewisePolynomial:
     """C² cubic spline of (x_d, z_d) through exact samples every 5 ms, end slopes exact."""
     ref.validate()
     n = max(int(np.ceil(duration / 0.005)), 4) + 1
     t = np.linspace(0.0, max(duration, 0.02) * 1.001, n)
     y = reference_samples(model, ref, t)
-    return PiecewisePolynomial.CubicWithContinuousSecondDerivatives(
-        t, y[:2], y[2:4, :1], y[2:4, -1:]
-    )
+    return PiecewisePolynomial.CubicWithContinuousSecondDerivatives(t, y[:2], y[2:4, :1], y[2:4, -1:])

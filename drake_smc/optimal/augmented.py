@@ -50,9 +50,7 @@ def optimal_phi_rate(fbar: float, g_dot_lambda: float) -> float:
     return -fbar - 0.5 * g_dot_lambda
 
 
-def hjb_residual_rhs(
-    L: float, lam: np.ndarray, F: np.ndarray, fbar: float, g_dot_lambda: float
-) -> float:
+def hjb_residual_rhs(L: float, lam: np.ndarray, F: np.ndarray, fbar: float, g_dot_lambda: float) -> float:
     """``r`` of (6.3.25): ``-L + ¼ (Gᵀλ)² - λᵀF + f̄ Gᵀλ`` (the right side of (6.3.24))."""
     return -L + 0.25 * g_dot_lambda**2 - float(np.dot(lam, F)) + fbar * g_dot_lambda
 

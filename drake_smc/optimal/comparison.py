@@ -17,9 +17,7 @@ from drake_smc.validation import as_finite_vector, require_positive
 # ---------------------------------------------------------------------------------------------
 # Conventional SMC with the boundary layer s/(|s| + ε)
 # ---------------------------------------------------------------------------------------------
-def boundary_layer_smc_law(
-    x: np.ndarray, f_x: float, lam: np.ndarray, k: float, epsilon: float
-) -> float:
+def boundary_layer_smc_law(x: np.ndarray, f_x: float, lam: np.ndarray, k: float, epsilon: float) -> float:
     """``u = -f(x) - Σ λ_i x_{i+1} - k s/(|s| + ε)`` with ``s = Σ λ_i x_i + x_n``.
 
     n = 1 (``lam`` empty, s = x, f = -x³) is (6.6.17) ``u = x³ - k s/(|s|+ε)``; n = 2 (s = x_2 + λ x_1,
@@ -36,9 +34,7 @@ class BoundaryLayerSlidingModeController(LeafSystem):
     Input ``estimated_state`` (n), output ``control`` (1). ``f(x)`` is the plant's known drift.
     """
 
-    def __init__(
-        self, *, lam: np.ndarray | list[float], k: float, epsilon: float, f: Callable[[np.ndarray], float]
-    ):
+    def __init__(self, *, lam: np.ndarray | list[float], k: float, epsilon: float, f: Callable[[np.ndarray], float]):
         super().__init__()
         self._lam = as_finite_vector("lam", lam) if len(np.atleast_1d(lam)) else np.zeros(0)
         require_positive("k", k)

@@ -180,6 +180,4 @@ class OptimalSlidingModeController(LeafSystem):
         """Set φ(0) = -Σ c_i x_i(0) - x_n(0) (Theorem 6.3.1) and w(0) (default the constructor's)."""
         x0 = as_finite_vector("x0", x0, self._n)
         w = self._w0 if w0 is None else as_finite_vector("w0", w0, self._w0.size)
-        context.get_mutable_continuous_state_vector().SetFromVector(
-            np.concatenate(([initial_phi(x0, self._c)], w))
-        )
+        context.get_mutable_continuous_state_vector().SetFromVector(np.concatenate(([initial_phi(x0, self._c)], w)))

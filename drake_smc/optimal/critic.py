@@ -31,8 +31,7 @@ def step4_candidate(w: np.ndarray, xbar: np.ndarray) -> Expression:
     """
     if len(w) != len(xbar):
         raise ValueError(
-            f"step4_candidate: needs one weight per augmented state, got {len(w)} weights for "
-            f"{len(xbar)} states"
+            f"step4_candidate: needs one weight per augmented state, got {len(w)} weights for {len(xbar)} states"
         )
     lin = sum((wi * xi for wi, xi in zip(w, xbar)), Expression(0.0))
     return 0.5 * lin**2 + 0.5 * sum((wi * wi for wi in w), Expression(0.0))
@@ -71,8 +70,7 @@ def _to_source(e: Expression, names: dict[int, str]) -> str:
             return names[var.get_id()]
         except KeyError:
             raise ValueError(
-                f"critic: expression uses variable {var.get_name()!r}, which is neither a weight nor an "
-                "augmented state"
+                f"critic: expression uses variable {var.get_name()!r}, which is neither a weight nor an augmented state"
             ) from None
     _, args = e.Unapply()
     sub = [a if isinstance(a, float) else _to_source(a, names) for a in args]
@@ -101,9 +99,7 @@ def _as_expression(e) -> Expression:
     return e if isinstance(e, Expression) else Expression(e)
 
 
-def compile_expressions(
-    exprs: list[Expression], inputs: list[np.ndarray]
-) -> Callable[..., np.ndarray]:
+def compile_expressions(exprs: list[Expression], inputs: list[np.ndarray]) -> Callable[..., np.ndarray]:
     """Compile scalar expressions into ``fn(*inputs) -> np.ndarray`` (one entry per expression).
 
     ``inputs`` are vectors of ``Variable``; the compiled function takes float vectors of the same
@@ -117,9 +113,7 @@ def compile_expressions(
             names[v.get_id()] = nm
         if local:
             # floats from .tolist(): Python float arithmetic is faster than numpy scalars
-            unpack.append(
-                f"    {', '.join(local)}{',' if len(local) == 1 else ''} = _np.asarray(arg{k}).tolist()"
-            )
+            unpack.append(f"    {', '.join(local)}{',' if len(local) == 1 else ''} = _np.asarray(arg{k}).tolist()")
     body = ", ".join(_to_source(_as_expression(e), names) for e in exprs)
     args = ", ".join(f"arg{k}" for k in range(len(inputs)))
     src = f"def _compiled({args}):\n" + "\n".join(unpack) + f"\n    return _np.array([{body}])\n"
@@ -144,9 +138,7 @@ class Critic:
         if int(num_weights) != num_weights or num_weights < 1:
             raise ValueError(f"num_weights must be a positive integer, got {num_weights}")
         if int(num_augmented_states) != num_augmented_states or num_augmented_states < 2:
-            raise ValueError(
-                f"num_augmented_states (n + 1) must be an integer >= 2, got {num_augmented_states}"
-            )
+            raise ValueError(f"num_augmented_states (n + 1) must be an integer >= 2, got {num_augmented_states}")
         self.num_weights = int(num_weights)
         self.num_augmented_states = int(num_augmented_states)
         self.h_function = h or step4_candidate

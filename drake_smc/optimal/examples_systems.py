@@ -19,7 +19,7 @@ from drake_smc.validation import as_finite_vector, require_positive
 
 def example1_drift(x: np.ndarray, t: float = 0.0) -> float:
     """``f(x) = -x³`` of Example 1 (6.6.1)."""
-    return -x[0] ** 3
+    return -(x[0] ** 3)
 
 
 def example2_drift(x: np.ndarray, t: float = 0.0) -> float:
@@ -33,8 +33,9 @@ class ChainIntegratorPlant(LeafSystem):
     Inputs ``actuation`` (u, 1) and ``disturbance`` (ζ, 1); output ``state`` (n, state-only).
     """
 
-    def __init__(self, n: int, f: Callable[[np.ndarray], float], x0: np.ndarray | list[float] | None = None,
-                 name: str = "plant"):
+    def __init__(
+        self, n: int, f: Callable[[np.ndarray], float], x0: np.ndarray | list[float] | None = None, name: str = "plant"
+    ):
         super().__init__()
         if int(n) != n or n < 1:
             raise ValueError(f"n (plant order) must be a positive integer, got {n}")

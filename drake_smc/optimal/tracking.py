@@ -18,7 +18,6 @@ b_4 nor f_2, f_4; :func:`derive_coefficients` derives them from the chapter-2 fo
   ferromagnetic core only).
 """
 
-
 import dataclasses as dc
 import math
 
@@ -56,9 +55,19 @@ class TrackingModelParameters:
     drag_fit_max_speed: float = 0.1  # m/s (ours): range of |v - v_f| for the a_2 fit
 
     def validate(self) -> None:
-        for name in ("radius", "blood_viscosity", "blood_density", "robot_density", "magnetization",
-                     "ferromagnetic_ratio", "vessel_diameter", "gravity", "flow_speed",
-                     "flow_angular_frequency", "drag_fit_max_speed"):
+        for name in (
+            "radius",
+            "blood_viscosity",
+            "blood_density",
+            "robot_density",
+            "magnetization",
+            "ferromagnetic_ratio",
+            "vessel_diameter",
+            "gravity",
+            "flow_speed",
+            "flow_angular_frequency",
+            "drag_fit_max_speed",
+        ):
             require_positive(f"model.{name}", getattr(self, name))
         if not 0.0 < self.bifurcation_angle < math.pi:
             raise ValueError(f"model.bifurcation_angle must be in (0, π) rad, got {self.bifurcation_angle}")
@@ -91,8 +100,9 @@ def derive_coefficients(p: TrackingModelParameters) -> ModelCoefficients:
     beta = wall_effect_ratio(p.radius, p.vessel_diameter)
 
     def drag_acc(w: float) -> float:
-        return float(normalised_drag(np.array([w, 0.0]), p.radius, p.robot_density, p.blood_density,
-                                     p.blood_viscosity, beta)[0])
+        return float(
+            normalised_drag(np.array([w, 0.0]), p.radius, p.robot_density, p.blood_density, p.blood_viscosity, beta)[0]
+        )
 
     h = 1e-9
     a1 = -drag_acc(h) / h  # the inertial terms are O(h^1.5) here: negligible
@@ -118,7 +128,7 @@ def reference(t: float, amplitude: float = 0.01, omega: float = 5.5 / 2) -> np.n
     """``x_d = 0.01 sin(5.5t/2)``, ``z_d = 0.01 cos(5.5t/2)`` (§6.7.3) with their derivatives:
     ``[x_d, ẋ_d, ẍ_d, z_d, ż_d, z̈_d]`` (m, m/s, m/s²)."""
     s, c = math.sin(omega * t), math.cos(omega * t)
-    return amplitude * np.array([s, omega * c, -omega**2 * s, c, -omega * s, -omega**2 * c])
+    return amplitude * np.array([s, omega * c, -(omega**2) * s, c, -omega * s, -(omega**2) * c])
 
 
 def drag_drift(v: float, k1: float, k2: float) -> float:
@@ -168,10 +178,12 @@ class TrackingReference(LeafSystem):
 
     def __init__(self):
         super().__init__()
-        self.DeclareVectorOutputPort("desired_state", 4, self.CalcDesiredState,
-                                     prerequisites_of_calc={self.time_ticket()})
-        self.DeclareVectorOutputPort("desired_acceleration", 2, self.CalcDesiredAcceleration,
-                                     prerequisites_of_calc={self.time_ticket()})
+        self.DeclareVectorOutputPort(
+            "desired_state", 4, self.CalcDesiredState, prerequisites_of_calc={self.time_ticket()}
+        )
+        self.DeclareVectorOutputPort(
+            "desired_acceleration", 2, self.CalcDesiredAcceleration, prerequisites_of_calc={self.time_ticket()}
+        )
         self.set_name("reference")
 
     def CalcDesiredState(self, context: Context, output: BasicVector) -> None:
@@ -266,13 +278,18 @@ def make_tracking_diagram(
         def fe(e: np.ndarray, t: float) -> float:
             vd = reference(t)[vel_index]
             return drag_drift(e[1] + vd, k1, k2) - drag_drift(vd, k1, k2)
+
         return fe
 
     controllers = []
     for axis, (k1, k2, vel, w0) in enumerate(((k.a1, k.a2, 1, design.w0_x), (k.b1, k.b2, 4, design.w0_z))):
         ctrl = OptimalSlidingModeController(
-            c=[design.c[axis]], M=design.M[axis], epsilon=design.epsilon[axis],
-            f=error_drift(k1, k2, vel), L=_error_cost, w0=w0,
+            c=[design.c[axis]],
+            M=design.M[axis],
+            epsilon=design.epsilon[axis],
+            f=error_drift(k1, k2, vel),
+            L=_error_cost,
+            w0=w0,
         )
         name = "controller_x" if axis == 0 else "controller_z"
         builder.AddNamedSystem(name, ctrl)
@@ -292,8 +309,14 @@ def make_tracking_diagram(
         builder.Connect(split.get_output_port(axis), cost.GetInputPort("state"))
         builder.Connect(ctrl.GetOutputPort("control"), cost.GetInputPort("control"))
         costs.append(cost)
-    handles: dict = {"plant": plant, "controllers": controllers, "command": cmd, "costs": costs,
-                     "coefficients": k, "loggers": {}}
+    handles: dict = {
+        "plant": plant,
+        "controllers": controllers,
+        "command": cmd,
+        "costs": costs,
+        "coefficients": k,
+        "loggers": {},
+    }
     if logging_period is not None:
         ports = {
             "state": plant.get_output_port(),

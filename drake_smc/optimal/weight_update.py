@@ -7,9 +7,7 @@ import numpy as np
 DEFAULT_DEGENERACY_THRESHOLD = 1e-9
 
 
-def minimum_norm_weight_rate(
-    S: np.ndarray, r: float, threshold: float = DEFAULT_DEGENERACY_THRESHOLD
-) -> np.ndarray:
+def minimum_norm_weight_rate(S: np.ndarray, r: float, threshold: float = DEFAULT_DEGENERACY_THRESHOLD) -> np.ndarray:
     """Pseudo-inverse solution ``ẇ = Sᵀ (S Sᵀ)⁻¹ r`` (6.3.26) of the scalar equation ``S ẇ = r``.
 
     ``S = (∂h/∂w)ᵀ`` is a row vector, so ``S Sᵀ = |S|²`` is a scalar. Degenerate case: when

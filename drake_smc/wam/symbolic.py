@@ -70,7 +70,8 @@ class ClosedFormDynamics:
         env.update({var: float(x) for var, x in zip(self.v, v)})
 
         def ev(a):
-            return np.vectorize(lambda e: e.Evaluate(env), otypes=[float])(a)
+            # A plain loop, not np.vectorize: numpy would report FP flags that Drake's Evaluate leaves set.
+            return np.array([e.Evaluate(env) for e in a.ravel()], dtype=float).reshape(a.shape)
 
         return ev(self.M), ev(self.C), ev(self.G)
 
@@ -99,7 +100,8 @@ def closed_form_dynamics(params: WamParameters | str = "thesis") -> ClosedFormDy
     plant.SetVelocities(context, v)
     M = plant.CalcMassMatrix(context)
     C = plant.CalcBiasTerm(context)
-    G = -plant.CalcGravityGeneralizedForces(context)
+    # Negated entry by entry: numpy's ufunc on an Expression array reports FP flags left by Drake.
+    G = np.array([-g for g in plant.CalcGravityGeneralizedForces(context)])
     return ClosedFormDynamics(p.name, q, v, M, C, G)
 
 

@@ -136,8 +136,18 @@ def ntsmc_acceleration(
     i.e. (5.5.3) with A = 0 (the law of 5.4.1 with α = 0). Returns ``(v, s)``.
     """
     return nftsmc_acceleration(
-        e, e_dot, qdd_d, np.zeros_like(np.asarray(b, dtype=float)), b, k, p, q,
-        rho=rho, gamma=gamma, eps=eps, switching=switching,
+        e,
+        e_dot,
+        qdd_d,
+        np.zeros_like(np.asarray(b, dtype=float)),
+        b,
+        k,
+        p,
+        q,
+        rho=rho,
+        gamma=gamma,
+        eps=eps,
+        switching=switching,
     )
 
 
