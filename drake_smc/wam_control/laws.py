@@ -195,29 +195,37 @@ def nftsmc_joint(
 
 # -- all-joint kernels (the controllers' hot path, once per sample or integrator stage) ----------
 # ``kernel(x, d) -> (v, S)`` on Python lists: x = [q; q̇] (2n), d = [q_d; q̇_d; q̈_d] (3n). The same
-# formulas as the ``*_joint`` forms with the gains bound and the exponents precomputed, in one loop
-# (no per-joint call, no ``sig`` dispatch): the NFTSMC law for 4 joints costs ≈ 2.5 µs, against
-# ≈ 5.2 µs through 4 calls of ``nftsmc_joint`` and ≈ 18 µs as numpy vector code
-# (``benchmarks/wam_tracking.py``; docs/thesis_notes.md (WAM tracking), Performance).
+# formulas as the ``*_joint`` forms with the gains bound, the exponents and list indices precomputed
+# and the shared sliding functions bound as locals, in one loop (no per-joint call): the NFTSMC law
+# for 4 joints costs ≈ 4.6 µs, against ≈ 6.7 µs through 4 calls of ``nftsmc_joint`` and ≈ 21 µs as
+# numpy vector code (``benchmarks/wam_tracking.py``; docs/thesis_notes.md (WAM tracking), Performance).
 # Tests check each against the vector law to 1e-12.
 Kernel = Callable[[list, list], tuple[list, list]]
+
+
+def _sign_switch(s: float, _eps: float) -> float:
+    return sgn(s)
 
 
 def nftsmc_joints_kernel(alpha, beta, k, p: int, q: int, eps: float, use_sign: bool = False) -> Kernel:
     """:func:`nftsmc_joint` for every joint at once; ``alpha``, ``beta`` (= 1/B_ii), ``k`` (the
     whole robust gain ``k_i + ργ``) are per-joint sequences (``alpha = 0``: the NTSMC law)."""
     r_eq, r_lam, qp = 2.0 - p / q, p / q - 1.0, q / p
-    gains = tuple((float(a), float(b), float(kk)) for a, b, kk in zip(alpha, beta, k))
-    n, eps = len(gains), float(eps)
-    # The shared surface and switching functions, called on Python floats (their fast path).
-    switch = sgn if use_sign else (lambda s: boundary_layer(s, eps))
+    n, eps = len(alpha), float(eps)
+    # (e index, ė index, q̈_d index, α, β, k) per joint
+    joints = tuple(
+        (i, n + i, 2 * n + i, float(a), float(b), float(kk)) for i, (a, b, kk) in enumerate(zip(alpha, beta, k))
+    )
 
-    def kernel(x: list, d: list) -> tuple[list, list]:
+    # The shared surface and switching functions, called on Python floats (their fast path).
+    def kernel(
+        x: list, d: list, _surface=nftsm_surface, _sig=sig, _switch=_sign_switch if use_sign else boundary_layer
+    ):
         v, s_out = [], []
-        for i, (a, b, kk) in enumerate(gains):
-            e, e_dot = x[i] - d[i], x[n + i] - d[n + i]
-            s = nftsm_surface(e, e_dot, a, b, p, q)  # (5.3.2) per joint, B_ii = 1/β_i
-            v.append(d[2 * n + i] - (qp + a * abs(e) ** r_lam) * sig(e_dot, r_eq) * b - kk * switch(s))
+        for i, j, m, a, b, kk in joints:
+            e, e_dot = x[i] - d[i], x[j] - d[j]
+            s = _surface(e, e_dot, a, b, p, q)  # (5.3.2) per joint, B_ii = 1/β_i
+            v.append(d[m] - (qp + a * abs(e) ** r_lam) * _sig(e_dot, r_eq) * b - kk * _switch(s, eps))
             s_out.append(s)
         return v, s_out
 
@@ -226,14 +234,17 @@ def nftsmc_joints_kernel(alpha, beta, k, p: int, q: int, eps: float, use_sign: b
 
 def backstepping_joints_kernel(k1, k2) -> Kernel:
     """:func:`backstepping_joint` for every joint at once."""
-    gains = tuple((float(a) + float(b), 1.0 + float(a) * float(b), float(a)) for a, b in zip(k1, k2))
-    n = len(gains)
+    n = len(k1)
+    joints = tuple(
+        (i, n + i, 2 * n + i, float(a) + float(b), 1.0 + float(a) * float(b), float(a))
+        for i, (a, b) in enumerate(zip(k1, k2))
+    )
 
     def kernel(x: list, d: list) -> tuple[list, list]:
         v, e2 = [], []
-        for i, (k12, kk, k1i) in enumerate(gains):
-            e, e_dot = x[i] - d[i], x[n + i] - d[n + i]
-            v.append(d[2 * n + i] - k12 * e_dot - kk * e)
+        for i, j, m, k12, kk, k1i in joints:
+            e, e_dot = x[i] - d[i], x[j] - d[j]
+            v.append(d[m] - k12 * e_dot - kk * e)
             e2.append(e_dot + k1i * e)
         return v, e2
 
@@ -242,16 +253,15 @@ def backstepping_joints_kernel(k1, k2) -> Kernel:
 
 def boundary_layer_smc_joints_kernel(lam, k, eps: float, use_sign: bool = False) -> Kernel:
     """:func:`boundary_layer_smc_joint` for every joint at once."""
-    gains = tuple((float(a), float(b)) for a, b in zip(lam, k))
-    n, eps = len(gains), float(eps)
-    switch = sgn if use_sign else (lambda s: boundary_layer(s, eps))
+    n, eps = len(lam), float(eps)
+    joints = tuple((i, n + i, 2 * n + i, float(a), float(b)) for i, (a, b) in enumerate(zip(lam, k)))
 
-    def kernel(x: list, d: list) -> tuple[list, list]:
+    def kernel(x: list, d: list, _surface=linear_surface, _switch=_sign_switch if use_sign else boundary_layer):
         v, s_out = [], []
-        for i, (la, kk) in enumerate(gains):
-            e, e_dot = x[i] - d[i], x[n + i] - d[n + i]
-            s = linear_surface(e, e_dot, la)  # (4.4.13)
-            v.append(d[2 * n + i] - la * e_dot - kk * switch(s))
+        for i, j, m, la, kk in joints:
+            e, e_dot = x[i] - d[i], x[j] - d[j]
+            s = _surface(e, e_dot, la)  # (4.4.13)
+            v.append(d[m] - la * e_dot - kk * _switch(s, eps))
             s_out.append(s)
         return v, s_out
 
