@@ -263,7 +263,6 @@ def per_call_costs(n: int = 5000) -> None:
     x = np.concatenate([Q0 + 0.01, np.full(4, 0.1)])
     d = np.concatenate([Q0, np.zeros(4), np.full(4, 0.3)])
     xl, dl = x.tolist(), d.tolist()
-    gains = (5.0, 1.0 / 0.2, 10.0, 5, 3, EPS, False)
     a4, b4, k4 = np.full(4, 5.0), np.full(4, 0.2), np.full(4, 10.0)
     ne = NumpyPeer()
     pp = PinocchioPeer() if have_pinocchio() else None
@@ -275,10 +274,6 @@ def per_call_costs(n: int = 5000) -> None:
     print("per-call cost (µs, best of 5):")
     for label, fn in [
         ("NFTSMC law, 4 joints: laws.nftsmc_joints_kernel", lambda: _KERNEL(xl, dl)),
-        (
-            "NFTSMC law, 4 joints: 4 × laws.nftsmc_joint",
-            lambda: [laws.nftsmc_joint(xl[i] - dl[i], xl[4 + i] - dl[4 + i], dl[8 + i], *gains) for i in range(4)],
-        ),
         (
             "NFTSMC law, 4 joints: numpy vector form",
             lambda: laws.nftsmc_acceleration(x[:4] - d[:4], x[4:] - d[4:8], d[8:], a4, b4, k4, 5, 3, eps=EPS),

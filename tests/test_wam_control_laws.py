@@ -176,44 +176,6 @@ def test_invalid_gains_are_rejected(make, message):
         make()
 
 
-def test_per_joint_float_forms_equal_the_vector_laws():
-    rng = np.random.default_rng(0)
-    for _ in range(20):
-        e, ed, qdd = rng.normal(scale=0.1, size=4), rng.normal(scale=0.5, size=4), rng.normal(size=4)
-        a, b, k = rng.uniform(1, 6, 4), rng.uniform(0.1, 0.5, 4), rng.uniform(2, 12, 4)
-        cases = [
-            (
-                laws.backstepping_acceleration(e, ed, qdd, a, k),
-                [laws.backstepping_joint(*z) for z in zip(e, ed, qdd, a, k)],
-            ),
-            (
-                laws.boundary_layer_smc_acceleration(e, ed, qdd, a, k, 0.05),
-                [laws.boundary_layer_smc_joint(*z, 0.05, False) for z in zip(e, ed, qdd, a, k)],
-            ),
-            (
-                laws.boundary_layer_smc_acceleration(e, ed, qdd, a, k, 0.05, "sign"),
-                [laws.boundary_layer_smc_joint(*z, 0.05, True) for z in zip(e, ed, qdd, a, k)],
-            ),
-            (
-                laws.nftsmc_acceleration(e, ed, qdd, a, b, k, 7, 5, eps=0.02, rho=0.5, gamma=2.0),
-                [
-                    laws.nftsmc_joint(ei, edi, qi, ai, 1 / bi, ki + 1.0, 7, 5, 0.02, False)
-                    for ei, edi, qi, ai, bi, ki in zip(e, ed, qdd, a, b, k)
-                ],
-            ),
-            (
-                laws.ntsmc_acceleration(e, ed, qdd, b, k, 5, 3, eps=0.01),
-                [
-                    laws.nftsmc_joint(ei, edi, qi, 0.0, 1 / bi, ki, 5, 3, 0.01, False)
-                    for ei, edi, qi, bi, ki in zip(e, ed, qdd, b, k)
-                ],
-            ),
-        ]
-        for (v, s), joints in cases:
-            np.testing.assert_allclose(v, [j[0] for j in joints], rtol=1e-12, atol=1e-12)
-            np.testing.assert_allclose(s, [j[1] for j in joints], rtol=1e-12, atol=1e-14)
-
-
 def test_vector_switching_controller_uses_the_coupled_law():
     # switching="vector" has no per-joint form: the LeafSystem evaluates S/(‖S‖ + ε) of all joints.
     system = NonsingularFastTerminalSmc(a=5.0, b=0.2, k=10.0, eps=0.01, nominal=_StubNominal(), switching="vector")

@@ -34,11 +34,8 @@ from drake_smc.wam_control.nominal import NominalModel
 class _TrackingController(LeafSystem):
     """Shared ports, caching and the discrete mode. Subclasses set the vector
     ``self._law(e, ė, q̈_d) -> (v, S)`` and, for the hot path, ``self._kernel(x, d) -> (v, S)`` on
-    Python lists (a ``laws.*_joints_kernel``; the fastest) or ``self._joint_law(e_i, ė_i, q̈_d,i,
-    *gains_i) -> (v_i, S_i)`` with ``self._joint_gains`` (one tuple per joint)."""
+    Python lists (a ``laws.*_joints_kernel``; every switching mode but the coupled ``vector`` one)."""
 
-    _joint_law = None
-    _joint_gains: tuple = ()
     _kernel = None  # laws.*_joints_kernel: (x list, d list) -> (v, S) lists; preferred when set
 
     def __init__(self, nominal: NominalModel | None, num_joints: int | None = None, update_period: float = 0.0) -> None:
@@ -104,11 +101,6 @@ class _TrackingController(LeafSystem):
         if self._kernel is not None:
             # Python floats: for 4 joints much cheaper than small numpy arrays (see laws.py).
             return self._kernel(x.tolist(), d.tolist())
-        if self._joint_law is not None:
-            xl, dl = x.tolist(), d.tolist()
-            law = self._joint_law
-            vs = [law(xl[i] - dl[i], xl[n + i] - dl[n + i], dl[2 * n + i], *g) for i, g in enumerate(self._joint_gains)]
-            return [v for v, _ in vs], [s for _, s in vs]
         return self._law(x[:n] - d[:n], x[n:] - d[n : 2 * n], d[2 * n :])
 
     def _calc_law(self, context: Context, value: AbstractValue) -> None:
@@ -191,8 +183,6 @@ class Backstepping(_TrackingController):
         n = self.num_joints
         self.k1 = laws.check_gains("k1", k1, n)
         self.k2 = laws.check_gains("k2", k2, n)
-        self._joint_law = laws.backstepping_joint
-        self._joint_gains = tuple((float(a), float(b)) for a, b in zip(self.k1, self.k2))
         self._kernel = laws.backstepping_joints_kernel(self.k1, self.k2)
         self.set_name("backstepping")
 
@@ -222,15 +212,28 @@ class BoundaryLayerSmc(_TrackingController):
                 e, ed, qdd, lam_v, k_v, eps_v, switching
             )
         else:
-            self._joint_law = laws.boundary_layer_smc_joint
-            sign = switching == "sign"
-            self._joint_gains = tuple((float(a), float(b), eps_v, sign) for a, b in zip(lam_v, k_v))
-            self._kernel = laws.boundary_layer_smc_joints_kernel(lam_v, k_v, eps_v, sign)
+            self._kernel = laws.boundary_layer_smc_joints_kernel(lam_v, k_v, eps_v, switching == "sign")
         self.set_name("boundary_layer_smc")
 
 
-class NonsingularTerminalSmc(_TrackingController):
-    """Nonsingular terminal SMC per joint, surface (5.2.7) ``s = e + B sig^{p/q}(ė)``."""
+class _TerminalSmc(_TrackingController):
+    """The law (5.5.3) with surface (5.5.2) for given diagonals A (zero for NTSMC), B, K."""
+
+    def _set_terminal_law(self, a, b, k, p: int, q: int, eps: float, rho: float, gamma: float, switching: str) -> None:
+        self.a, self.b, self.k = a, b, k
+        self.p, self.q, self.eps, self.rho, self.gamma = int(p), int(q), float(eps), rho, gamma
+        self.switching = switching
+        pi, qi, eps_v, r, g = self.p, self.q, self.eps, float(rho), float(gamma)
+        self._law = lambda e, ed, qdd: laws.nftsmc_acceleration(
+            e, ed, qdd, a, b, k, pi, qi, rho=r, gamma=g, eps=eps_v, switching=switching
+        )
+        if switching != "vector":
+            self._kernel = laws.nftsmc_joints_kernel(a, 1.0 / b, k + r * g, pi, qi, eps_v, switching == "sign")
+
+
+class NonsingularTerminalSmc(_TerminalSmc):
+    """Nonsingular terminal SMC per joint, surface (5.2.7) ``s = e + B sig^{p/q}(ė)``: the law
+    (5.5.3) with A = 0 (:func:`laws.ntsmc_acceleration`)."""
 
     def __init__(
         self,
@@ -248,26 +251,13 @@ class NonsingularTerminalSmc(_TrackingController):
     ):
         super().__init__(nominal, num_joints, update_period)
         n = self.num_joints
-        self.b = laws.check_gains("b", b, n)
-        self.k = laws.check_gains("k", k, n)
+        b, k = laws.check_gains("b", b, n), laws.check_gains("k", k, n)
         laws.check_terminal_gains(p, q, eps, rho, gamma, switching)
-        self.p, self.q, self.eps, self.rho, self.gamma = int(p), int(q), float(eps), rho, gamma
-        b_v, k_v = self.b, self.k
-        pi, qi, eps_v, rg = self.p, self.q, self.eps, float(rho)
-        self._law = lambda e, ed, qdd: laws.ntsmc_acceleration(
-            e, ed, qdd, b_v, k_v, pi, qi, rho=rg, gamma=float(gamma), eps=eps_v, switching=switching
-        )
-        if switching != "vector":
-            self._joint_law = laws.nftsmc_joint
-            robust = k_v + rg * float(gamma)
-            self._joint_gains = tuple(
-                (0.0, 1.0 / bb, float(kk), pi, qi, eps_v, switching == "sign") for bb, kk in zip(b_v, robust)
-            )
-            self._kernel = laws.nftsmc_joints_kernel(np.zeros(n), 1.0 / b_v, robust, pi, qi, eps_v, switching == "sign")
+        self._set_terminal_law(np.zeros(n), b, k, p, q, eps, rho, gamma, switching)
         self.set_name("ntsmc")
 
 
-class NonsingularFastTerminalSmc(_TrackingController):
+class NonsingularFastTerminalSmc(_TerminalSmc):
     """Nonsingular fast terminal SMC: surface (5.5.2), control law (5.5.3).
 
     ``a`` is the diagonal of A; give ``error_bound`` (the a-priori max |e_i|, rad) instead to
@@ -297,21 +287,7 @@ class NonsingularFastTerminalSmc(_TrackingController):
             raise ValueError("NonsingularFastTerminalSmc: give exactly one of a (diag of A) or error_bound")
         if a is None:
             a = laws.nftsm_alpha(laws.check_gains("error_bound", error_bound, n), p, q)
-        self.a = laws.check_gains("a", a, n)
-        self.b = laws.check_gains("b", b, n)
-        self.k = laws.check_gains("k", k, n)
-        self.p, self.q, self.eps, self.rho, self.gamma = int(p), int(q), float(eps), rho, gamma
-        a_v, b_v, k_v = self.a, self.b, self.k
-        pi, qi, eps_v, r, g = self.p, self.q, self.eps, float(rho), float(gamma)
-        self._law = lambda e, ed, qdd: laws.nftsmc_acceleration(
-            e, ed, qdd, a_v, b_v, k_v, pi, qi, rho=r, gamma=g, eps=eps_v, switching=switching
-        )
-        if switching != "vector":
-            self._joint_law = laws.nftsmc_joint
-            robust = k_v + r * g
-            self._joint_gains = tuple(
-                (float(aa), 1.0 / bb, float(kk), pi, qi, eps_v, switching == "sign")
-                for aa, bb, kk in zip(a_v, b_v, robust)
-            )
-            self._kernel = laws.nftsmc_joints_kernel(a_v, 1.0 / b_v, robust, pi, qi, eps_v, switching == "sign")
+        a = laws.check_gains("a", a, n)
+        b, k = laws.check_gains("b", b, n), laws.check_gains("k", k, n)
+        self._set_terminal_law(a, b, k, p, q, eps, rho, gamma, switching)
         self.set_name("nftsmc")

@@ -11,10 +11,11 @@ The functions do not validate (they run inside the simulation loop); the control
 check their gains once with :func:`check_gains`.
 
 Each law exists twice: on numpy vectors (all joints at once; the reference form, also for analysis)
-and per joint on Python floats (``*_joint``), which the LeafSystems call in their loop: for 4
-joints, scalar float arithmetic through the same :mod:`drake_smc.sliding` functions is ≈ 5× faster
-than a chain of small numpy ufunc calls (each costs ≈ 0.5-1 µs). Tests check that both agree. The
-coupled ``vector`` switching (S/(‖S‖+ε)) has only the vector form.
+and as an all-joint kernel on Python floats (``*_joints_kernel``), which the LeafSystems call in
+their loop: for 4 joints, scalar float arithmetic through the same :mod:`drake_smc.sliding`
+functions is ≈ 5× faster than a chain of small numpy ufunc calls (each costs ≈ 0.5-1 µs). Tests
+check that both agree to 1e-12. The coupled ``vector`` switching (S/(‖S‖+ε)) has only the vector
+form.
 """
 
 from __future__ import annotations
@@ -157,49 +158,12 @@ def surface_velocity_error(e: np.ndarray, a: np.ndarray, b: np.ndarray, p: int, 
     return -sig((e + a * sig(e, p / q)) / b, q / p)
 
 
-# -- per-joint float forms (the controllers' hot path) -------------------------------------------
-def backstepping_joint(e: float, e_dot: float, qdd_d: float, k1: float, k2: float) -> tuple[float, float]:
-    """One joint of :func:`backstepping_acceleration`: ``(v, e2)``."""
-    return qdd_d - (k1 + k2) * e_dot - (1.0 + k1 * k2) * e, e_dot + k1 * e
-
-
-def boundary_layer_smc_joint(
-    e: float, e_dot: float, qdd_d: float, lam: float, k: float, eps: float, use_sign: bool
-) -> tuple[float, float]:
-    """One joint of :func:`boundary_layer_smc_acceleration` (per-joint or sign switching)."""
-    s = e_dot + lam * e
-    return qdd_d - lam * e_dot - k * (sgn(s) if use_sign else boundary_layer(s, eps)), s
-
-
-def nftsmc_joint(
-    e: float,
-    e_dot: float,
-    qdd_d: float,
-    alpha: float,
-    beta: float,
-    k: float,
-    p: int,
-    q: int,
-    eps: float,
-    use_sign: bool,
-) -> tuple[float, float]:
-    """One joint of :func:`nftsmc_acceleration` (``alpha = 0``: of :func:`ntsmc_acceleration`).
-
-    ``beta`` = 1/B_ii (the thesis's β_i); ``k`` is the whole robust gain ``k_i + ργ``.
-    """
-    r = p / q
-    s = nftsm_surface(e, e_dot, alpha, beta, p, q)
-    equivalent = (q / p + alpha * abs(e) ** (r - 1.0)) * sig(e_dot, 2.0 - r) * beta
-    return qdd_d - equivalent - k * (sgn(s) if use_sign else boundary_layer(s, eps)), s
-
-
 # -- all-joint kernels (the controllers' hot path, once per sample or integrator stage) ----------
-# ``kernel(x, d) -> (v, S)`` on Python lists: x = [q; q̇] (2n), d = [q_d; q̇_d; q̈_d] (3n). The same
-# formulas as the ``*_joint`` forms with the gains bound, the exponents and list indices precomputed
-# and the shared sliding functions bound as locals, in one loop (no per-joint call): the NFTSMC law
-# for 4 joints costs ≈ 4.6 µs, against ≈ 6.7 µs through 4 calls of ``nftsmc_joint`` and ≈ 21 µs as
-# numpy vector code (``benchmarks/wam_tracking.py``; docs/thesis_notes.md (WAM tracking), Performance).
-# Tests check each against the vector law to 1e-12.
+# ``kernel(x, d) -> (v, S)`` on Python lists: x = [q; q̇] (2n), d = [q_d; q̇_d; q̈_d] (3n). The vector
+# laws' formulas per joint, with the gains bound, the exponents and list indices precomputed and the
+# shared sliding functions bound as locals, in one loop: the NFTSMC law for 4 joints costs ≈ 4.6 µs,
+# against ≈ 21 µs as numpy vector code (``benchmarks/wam_tracking.py``; docs/thesis_notes.md (WAM
+# tracking), Performance). Tests check each against the vector law to 1e-12.
 Kernel = Callable[[list, list], tuple[list, list]]
 
 
@@ -208,8 +172,9 @@ def _sign_switch(s: float, _eps: float) -> float:
 
 
 def nftsmc_joints_kernel(alpha, beta, k, p: int, q: int, eps: float, use_sign: bool = False) -> Kernel:
-    """:func:`nftsmc_joint` for every joint at once; ``alpha``, ``beta`` (= 1/B_ii), ``k`` (the
-    whole robust gain ``k_i + ργ``) are per-joint sequences (``alpha = 0``: the NTSMC law)."""
+    """:func:`nftsmc_acceleration` (per-joint or sign switching) on floats; ``alpha``, ``beta``
+    (= 1/B_ii, the thesis's β_i), ``k`` (the whole robust gain ``k_i + ργ``) are per-joint sequences
+    (``alpha = 0``: the NTSMC law, :func:`ntsmc_acceleration`)."""
     r_eq, r_lam, qp = 2.0 - p / q, p / q - 1.0, q / p
     n, eps = len(alpha), float(eps)
     # (e index, ė index, q̈_d index, α, β, k) per joint
@@ -233,7 +198,7 @@ def nftsmc_joints_kernel(alpha, beta, k, p: int, q: int, eps: float, use_sign: b
 
 
 def backstepping_joints_kernel(k1, k2) -> Kernel:
-    """:func:`backstepping_joint` for every joint at once."""
+    """:func:`backstepping_acceleration` on floats."""
     n = len(k1)
     joints = tuple(
         (i, n + i, 2 * n + i, float(a) + float(b), 1.0 + float(a) * float(b), float(a))
@@ -252,7 +217,7 @@ def backstepping_joints_kernel(k1, k2) -> Kernel:
 
 
 def boundary_layer_smc_joints_kernel(lam, k, eps: float, use_sign: bool = False) -> Kernel:
-    """:func:`boundary_layer_smc_joint` for every joint at once."""
+    """:func:`boundary_layer_smc_acceleration` (per-joint or sign switching) on floats."""
     n, eps = len(lam), float(eps)
     joints = tuple((i, n + i, 2 * n + i, float(a), float(b)) for i, (a, b) in enumerate(zip(lam, k)))
 
