@@ -6,7 +6,7 @@ The discontinuous sgn makes the control chatter (Fig. 3.9); it is the baseline t
 
 import dataclasses as dc
 
-from drake_smc.microrobot.controller_base import MicroRobotController
+from drake_smc.microrobot.controller_base import SlidingSurfaceController
 from drake_smc.microrobot.model import MicroRobotModel
 from drake_smc.sliding import sgn
 from drake_smc.validation import as_finite_vector, require_positive
@@ -24,7 +24,7 @@ class AdaptiveSmcConfig:
         require_positive("gamma", self.gamma, allow_zero=True)
 
 
-class AdaptiveSmc(MicroRobotController):
+class AdaptiveSmc(SlidingSurfaceController):
     """Continuous state (θ̂). Extra output ``sliding_surface`` (s_1, s_2)."""
 
     def __init__(
@@ -35,17 +35,10 @@ class AdaptiveSmc(MicroRobotController):
     ):
         cfg = config or AdaptiveSmcConfig()
         cfg.validate()
-        th0 = model.theta if theta_initial is None else float(theta_initial)
-        super().__init__(model, [th0], "controller")
+        super().__init__(model, cfg.surface_slope, [], theta_initial, "controller")
         self.config = cfg
-        self._lam = tuple(map(float, cfg.surface_slope))
         self._k = tuple(map(float, cfg.hitting_gain))
         self._gamma = float(cfg.gamma)
-        self.DeclareVectorOutputPort("sliding_surface", 2, self.CalcSlidingSurface)
-
-    def _surfaces(self, xh, xd):
-        e1, de1, e2, de2 = self.errors(xh, xd)
-        return de1 + self._lam[0] * e1, de2 + self._lam[1] * e2, de1, de2
 
     def _control(self, t, xh, xd, ad, adaptive):
         s1, s2, de1, de2 = self._surfaces(xh, xd)
@@ -59,7 +52,3 @@ class AdaptiveSmc(MicroRobotController):
         s1, s2, _, _ = self._surfaces(xh, xd)
         g2, g4 = self.model.g_only(t, xh[0], xh[2])
         return [self._gamma * (s1 * g2 + s2 * g4)]
-
-    def CalcSlidingSurface(self, context, output):
-        s1, s2, _, _ = self._surfaces(self._xh.Eval(context).tolist(), self._xd.Eval(context).tolist())
-        output.SetFromVector([s1, s2])

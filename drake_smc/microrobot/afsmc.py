@@ -15,7 +15,7 @@ import dataclasses as dc
 
 import numpy as np
 
-from drake_smc.microrobot.controller_base import MicroRobotController
+from drake_smc.microrobot.controller_base import SlidingSurfaceController
 from drake_smc.microrobot.model import MicroRobotModel
 from drake_smc.validation import as_finite_vector, require_positive
 
@@ -64,7 +64,7 @@ class AfsmcConfig:
         require_positive("fuzzy_initial", as_finite_vector("fuzzy_initial", self.fuzzy_initial, 2))
 
 
-class AdaptiveFuzzySmc(MicroRobotController):
+class AdaptiveFuzzySmc(SlidingSurfaceController):
     """AFSMC (3.3.16) with adaptive r̂ (3.3.28) and θ̂ (3.3.11). Continuous state (r̂_1, r̂_2, θ̂).
     Extra output ``sliding_surface`` (s_1, s_2)."""
 
@@ -76,18 +76,11 @@ class AdaptiveFuzzySmc(MicroRobotController):
     ):
         cfg = config or AfsmcConfig()
         cfg.validate()
-        th0 = model.theta if theta_initial is None else float(theta_initial)
-        super().__init__(model, [*map(float, cfg.fuzzy_initial), th0], "controller")
+        super().__init__(model, cfg.surface_slope, cfg.fuzzy_initial, theta_initial, "controller")
         self.config = cfg
-        self._lam = tuple(map(float, cfg.surface_slope))
         self._inv_alpha = 1.0 / cfg.alpha
         self._gamma = float(cfg.gamma)
         self._sa, self._sb = float(cfg.s_a), float(cfg.s_b)
-        self.DeclareVectorOutputPort("sliding_surface", 2, self.CalcSlidingSurface)
-
-    def _surfaces(self, xh, xd):
-        e1, de1, e2, de2 = self.errors(xh, xd)
-        return de1 + self._lam[0] * e1, de2 + self._lam[1] * e2, de1, de2
 
     def _control(self, t, xh, xd, ad, adaptive):
         s1, s2, de1, de2 = self._surfaces(xh, xd)
@@ -106,7 +99,3 @@ class AdaptiveFuzzySmc(MicroRobotController):
             ia * s2 * _phi(s2, self._sa, self._sb),
             self._gamma * (s1 * g2 + s2 * g4),
         ]
-
-    def CalcSlidingSurface(self, context, output):
-        s1, s2, _, _ = self._surfaces(self._xh.Eval(context).tolist(), self._xd.Eval(context).tolist())
-        output.SetFromVector([s1, s2])

@@ -40,8 +40,7 @@ class AdaptiveBackstepping(MicroRobotController):
     ):
         cfg = config or AdaptiveBacksteppingConfig()
         cfg.validate()
-        th0 = model.theta if theta_initial is None else float(theta_initial)
-        super().__init__(model, [th0], "controller")
+        super().__init__(model, [], theta_initial, "controller")
         self.config = cfg
         self._k1, self._k2, self._gamma = float(cfg.k1), float(cfg.k2), float(cfg.gamma)
         self.DeclareVectorOutputPort("backstepping_error", 2, self.CalcBacksteppingError)

@@ -11,6 +11,8 @@ Every controller is a LeafSystem with
 
 Subclasses implement ``_control(t, xh, xd, ad, adaptive) -> (U1, U2)`` (m/s²) and
 ``_adaptation(t, xh, xd, adaptive) -> list`` (the time derivatives of the adaptive states).
+:class:`SlidingSurfaceController` adds the sliding surfaces s_i = ė_i + λ_i e_i (3.3.1) shared by
+AFSMC and the adaptive SMC, and their output ``sliding_surface``.
 """
 
 from __future__ import annotations
@@ -19,16 +21,22 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from drake_smc.microrobot.model import MicroRobotModel
+from drake_smc.sliding import linear_surface
 
 
 class MicroRobotController(LeafSystem):
-    def __init__(self, model: MicroRobotModel, adaptive_initial: list[float], name: str):
+    """``adaptive_initial``: the adaptive states before θ̂; ``theta_initial``: θ̂(0) (default: the
+    model's true θ)."""
+
+    def __init__(self, model: MicroRobotModel, adaptive_initial: list[float], theta_initial: float | None, name: str):
         super().__init__()
         self.model = model
         self._inv_a = 1.0 / model.a
         self._xh = self.DeclareVectorInputPort("estimated_state", 4)
         self._xd = self.DeclareVectorInputPort("desired_state", 4)
         self._ad = self.DeclareVectorInputPort("desired_acceleration", 2)
+        th0 = model.theta if theta_initial is None else float(theta_initial)
+        adaptive_initial = [*map(float, adaptive_initial), th0]
         n = len(adaptive_initial)
         self._theta_i = n - 1
         self._index = self.DeclareContinuousState(BasicVector(np.asarray(adaptive_initial, float)), 0, 0, n)
@@ -81,3 +89,29 @@ class MicroRobotController(LeafSystem):
 
     def _adaptation(self, t, xh, xd, adaptive):  # pragma: no cover - abstract
         raise NotImplementedError
+
+
+class SlidingSurfaceController(MicroRobotController):
+    """A controller on the surfaces s_i = ė_i + λ_i e_i (3.3.1), λ = ``surface_slope`` (1/s), with the
+    extra output ``sliding_surface`` (s_1, s_2), m/s."""
+
+    def __init__(
+        self,
+        model: MicroRobotModel,
+        surface_slope,
+        adaptive_initial: list[float],
+        theta_initial: float | None,
+        name: str,
+    ):
+        super().__init__(model, adaptive_initial, theta_initial, name)
+        self._lam = tuple(map(float, surface_slope))
+        self.DeclareVectorOutputPort("sliding_surface", 2, self.CalcSlidingSurface)
+
+    def _surfaces(self, xh, xd) -> tuple[float, float, float, float]:
+        """(s_1, s_2, ė_1, ė_2)."""
+        e1, de1, e2, de2 = self.errors(xh, xd)
+        return linear_surface(e1, de1, self._lam[0]), linear_surface(e2, de2, self._lam[1]), de1, de2
+
+    def CalcSlidingSurface(self, context, output):
+        s1, s2, _, _ = self._surfaces(self._xh.Eval(context).tolist(), self._xd.Eval(context).tolist())
+        output.SetFromVector([s1, s2])
