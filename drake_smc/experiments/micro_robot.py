@@ -2,20 +2,18 @@
 steady-state vertical gradient against the force balance (3.4.2)."""
 
 import dataclasses as dc
-import time
 
 import numpy as np
 from matplotlib.figure import Figure
 
 from drake_smc.experiments.base import ExperimentResult, RunSettings, Table
 from drake_smc.metrics import mean_abs, time_average, total_variation_rate
-from drake_smc.microrobot.adaptive_smc import AdaptiveSmcConfig
 from drake_smc.microrobot.afsmc import AfsmcConfig
-from drake_smc.microrobot.backstepping import AdaptiveBacksteppingConfig
 from drake_smc.microrobot.diagram import (
+    CONTROLLER_NAMES,
     IMPLEMENTATIONS,
+    ControllerConfig,
     MicroRobotDiagramConfig,
-    ObserverConfig,
     make_micro_robot_diagram,
 )
 from drake_smc.microrobot.gradient_limit import GRADIENT_LIMIT_MODES, MRI_GRADIENT_BOUND
@@ -23,8 +21,6 @@ from drake_smc.microrobot.parameters import MATERIALS, WALL_MOTIONS, MicroRobotP
 from drake_smc.microrobot.reference import CentrelineReference
 from drake_smc.simulation import simulate
 from drake_smc.validation import require_choice, require_in_range, require_positive
-
-ControllerConfig = AfsmcConfig | AdaptiveSmcConfig | AdaptiveBacksteppingConfig
 
 # Table 3.2: (e_x µm, e_z µm, u_x mT/m, u_z mT/m) per material, backstepping and AFSMC.
 THESIS_TABLE_3_2 = {
@@ -52,22 +48,14 @@ METRIC_KEYS = (
 
 
 def controller_label(cfg) -> str:
-    if isinstance(cfg, AfsmcConfig):
-        return "afsmc"
-    if isinstance(cfg, AdaptiveSmcConfig):
-        return "adaptive_smc"
-    return "backstepping"
+    """The controller's name in ``CONTROLLER_NAMES`` ("afsmc" | "adaptive_smc" | "backstepping")."""
+    return next(name for name, kind in CONTROLLER_NAMES.items() if isinstance(cfg, kind))
 
 
 _LABELS = {
     "afsmc": "AFSMC",
     "adaptive_smc": "adaptive SMC (sgn)",
     "backstepping": "adaptive backstepping",
-}
-_CONFIGS = {
-    "afsmc": AfsmcConfig,
-    "adaptive_smc": AdaptiveSmcConfig,
-    "backstepping": AdaptiveBacksteppingConfig,
 }
 
 
@@ -120,7 +108,7 @@ class MicroRobotTracking:
         require_choice("implementation", self.implementation, IMPLEMENTATIONS)
         self.controller.validate()
         for name in self.compare_with:
-            require_choice("compare_with", name, _CONFIGS)
+            require_choice("compare_with", name, CONTROLLER_NAMES)
         require_choice("gradient_limit", self.gradient_limit, GRADIENT_LIMIT_MODES)
         require_positive("gradient_bound", self.gradient_bound)
         self.reference.validate()
@@ -129,7 +117,7 @@ class MicroRobotTracking:
         require_positive("steady_start", self.steady_start, allow_zero=True)
 
     def parameters(self) -> MicroRobotParameters:
-        return dc.replace(MicroRobotParameters(wall_motion=self.wall_motion).with_material(self.material))
+        return MicroRobotParameters(wall_motion=self.wall_motion).with_material(self.material)
 
     def diagram_config(self, controller, duration: float, logging_period: float) -> MicroRobotDiagramConfig:
         return MicroRobotDiagramConfig(
@@ -142,21 +130,18 @@ class MicroRobotTracking:
             gradient_limit=self.gradient_limit,
             gradient_bound=self.gradient_bound,
             feedback="observer" if self.observer else "true_state",
-            observer=ObserverConfig(),
             logging_period=logging_period,
-            **(
-                {"implementation": "symbolic", "contact_memory": False}
-                if self.implementation == "symbolic" and isinstance(controller, AfsmcConfig)
-                else {}
-            ),
+            # One contact model for every compared run: the symbolic AFSMC has the loading branch only.
+            contact_memory=self.implementation != "symbolic",
+            implementation="symbolic"
+            if self.implementation == "symbolic" and isinstance(controller, AfsmcConfig)
+            else "python",
         )
 
     def _simulate(self, controller, settings: RunSettings) -> _Run:
         cfg = self.diagram_config(controller, settings.duration, settings.logging_period)
         diagram, h = make_micro_robot_diagram(cfg)
-        start = time.perf_counter()
         out = simulate(diagram, settings.duration, settings.simulator)
-        wall = time.perf_counter() - start
         logs = {k: v.FindLog(out.context) for k, v in h["loggers"].items()}
         t = logs["state"].sample_times()
         est = logs["estimated_state"].data() if "estimated_state" in logs else None
@@ -171,14 +156,16 @@ class MicroRobotTracking:
             logs["commanded_gradient"].data(),
             logs["adaptive_state"].data(),
             surf,
-            wall,
+            out.wall_time,
             diagram,
         )
 
     def run(self, settings: RunSettings) -> ExperimentResult:
         self.validate()
         main = self._simulate(self.controller, settings)
-        others = [self._simulate(_CONFIGS[name](), settings) for name in self.compare_with if name != main.label]
+        others = [
+            self._simulate(CONTROLLER_NAMES[name](), settings) for name in self.compare_with if name != main.label
+        ]
         params = self.parameters()
         metrics = self._metrics(main, params)
         for other in others:
@@ -289,7 +276,7 @@ class MicroRobotTracking:
         fig = Figure(figsize=(8, 4))
         ax = fig.add_subplot()
         xs = np.linspace(min(r.state[0].min() for r in runs), max(r.state[0].max() for r in runs), 200)
-        zw = model.A * np.sin(model.kx * xs)
+        zw = model.centreline(xs)[0] - 0.5 * model.D  # the lower wall
         ax.plot(xs * 1e3, zw * 1e3, color="0.3", label="lower wall")
         ax.plot(xs * 1e3, (zw + model.D) * 1e3, color="0.4", label="upper wall (nominal D)")
         ax.plot(main.reference[0] * 1e3, main.reference[1] * 1e3, "k--", label="reference (centre line)")

@@ -2,7 +2,7 @@
 
 ``make_micro_robot_diagram(config) -> (diagram, handles)``; ``handles`` names the subsystems and the
 loggers (``VectorLogSink``) of the plant state, the estimate, the reference, the commanded and the
-applied gradients, the adaptive states and the forces.
+applied gradients, the adaptive states and (AFSMC, adaptive SMC) the sliding surface.
 """
 
 import dataclasses as dc
@@ -22,7 +22,7 @@ from pydrake.systems.primitives import (
 from drake_smc.microrobot.adaptive_smc import AdaptiveSmc, AdaptiveSmcConfig
 from drake_smc.microrobot.afsmc import AdaptiveFuzzySmc, AfsmcConfig
 from drake_smc.microrobot.backstepping import AdaptiveBackstepping, AdaptiveBacksteppingConfig
-from drake_smc.microrobot.gradient_limit import MRI_GRADIENT_BOUND, add_gradient_limit
+from drake_smc.microrobot.gradient_limit import GRADIENT_LIMIT_MODES, MRI_GRADIENT_BOUND, add_gradient_limit
 from drake_smc.microrobot.model import MicroRobotModel
 from drake_smc.microrobot.observer import HighGainObserver
 from drake_smc.microrobot.parameters import MicroRobotParameters
@@ -92,8 +92,8 @@ class MicroRobotDiagramConfig:
     logging_period: float = 1e-3  # s; 0 = every step
     # "python": the LeafSystems (MicroRobotPlant, HighGainObserver, the controllers); "symbolic": plant,
     # observer and AFSMC as SymbolicVectorSystems evaluated in C++ (drake_smc.microrobot.symbolic): same
-    # equations, ~10x cheaper derivative evaluations; needs the AFSMC, contact_memory = false (the
-    # contact's loading branch only) and no "scaling" limit in Python (per_axis / none)
+    # equations, cheaper derivative evaluations; needs the AFSMC and contact_memory = false (the
+    # contact's loading branch only)
     implementation: str = "python"
 
     def validate(self) -> None:
@@ -105,7 +105,7 @@ class MicroRobotDiagramConfig:
         require_in_range("permittivity_initial_error", self.permittivity_initial_error, -0.9, 10.0)
         require_positive("disturbance_amplitude", self.disturbance_amplitude, allow_zero=True)
         require_positive("disturbance_frequency", self.disturbance_frequency, allow_zero=True)
-        require_choice("gradient_limit", self.gradient_limit, ("scaling", "per_axis", "none"))
+        require_choice("gradient_limit", self.gradient_limit, GRADIENT_LIMIT_MODES)
         require_positive("gradient_bound", self.gradient_bound)
         require_choice("feedback", self.feedback, FEEDBACK_MODES)
         require_positive("logging_period", self.logging_period, allow_zero=True)
@@ -120,6 +120,10 @@ class MicroRobotDiagramConfig:
                     "implementation 'symbolic' needs contact_memory = false (the unloading branch's "
                     "memory is a per-step discrete update); got contact_memory = true"
                 )
+
+    def theta_initial(self) -> float:
+        """θ̂(0) = 1/ε̂(0), with ε̂(0) = (1 + permittivity_initial_error) ε."""
+        return 1.0 / ((1.0 + self.permittivity_initial_error) * self.params.relative_permittivity)
 
 
 def make_controller(model: MicroRobotModel, spec, theta_initial: float):
@@ -142,11 +146,8 @@ def make_micro_robot_diagram(
     plant = builder.AddNamedSystem(
         "plant", MicroRobotPlant(cfg.params, cfg.initial_state, contact_memory=cfg.contact_memory)
     )
-    model = plant.model
-    # separate model instances: each keeps its own per-time cache
-    ctrl_model = model  # shared: plant, controller and observer reuse its per-time cache
-    theta0 = 1.0 / ((1.0 + cfg.permittivity_initial_error) * cfg.params.relative_permittivity)
-    controller = builder.AddNamedSystem("controller", make_controller(ctrl_model, cfg.controller, theta0))
+    model = plant.model  # shared: plant, controller and observer reuse its per-time cache
+    controller = builder.AddNamedSystem("controller", make_controller(model, cfg.controller, cfg.theta_initial()))
     traj = reference_trajectory(model, cfg.reference, cfg.duration)
     source = builder.AddNamedSystem("reference", TrajectorySource(traj, output_derivative_order=2))
     demux = builder.AddNamedSystem("reference_split", Demultiplexer([4, 2]))
@@ -202,7 +203,7 @@ def _make_symbolic_diagram(cfg: MicroRobotDiagramConfig) -> tuple[Diagram, dict[
     loggers have the same names and layouts as the Python implementation's."""
     builder = DiagramBuilder()
     model = MicroRobotModel(cfg.params)
-    theta0 = 1.0 / ((1.0 + cfg.permittivity_initial_error) * cfg.params.relative_permittivity)
+    theta0 = cfg.theta_initial()
 
     def add(name, system):
         return builder.AddNamedSystem(name, system)

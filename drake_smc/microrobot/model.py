@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from drake_smc.microrobot import forces
 from drake_smc.microrobot.parameters import MicroRobotParameters
 
@@ -90,15 +92,11 @@ class MicroRobotModel:
         return cache
 
     # ---- geometry ------------------------------------------------------------------------
-    def centreline(self, x: float) -> tuple[float, float, float]:
-        """Nominal centre line z_c(x) and its first two x-derivatives (m, -, 1/m)."""
+    def centreline(self, x):
+        """Nominal centre line z_c(x) and its first two x-derivatives (m, -, 1/m); floats or arrays."""
         k = self.kx
-        s, c = math.sin(k * x), math.cos(k * x)
+        s, c = np.sin(k * x), np.cos(k * x)
         return self.A * s + 0.5 * self.D, self.A * k * c, -self.A * k * k * s
-
-    def diameter(self, t: float) -> float:
-        """D(t) (2.2.10), m."""
-        return self.D * (1.0 + self.pulse * math.sin(self.wf * t + self.phase))
 
     def geometry(self, t: float, x: float, z: float):
         """(cos ψ, sin ψ, h1, h2, axis offset, D(t)): gaps to the lower/upper walls along the normal

@@ -30,12 +30,9 @@ def reference_samples(model: MicroRobotModel, ref: CentrelineReference, t) -> np
     """(6, N) array of (x_d, z_d, ẋ_d, ż_d, ẍ_d, z̈_d) at times ``t`` (exact)."""
     t = np.atleast_1d(np.asarray(t, dtype=float))
     x = ref.start_x + ref.speed * t
-    k, a = model.kx, model.A
-    z = a * np.sin(k * x) + 0.5 * model.D + ref.offset
-    dz = a * k * np.cos(k * x) * ref.speed
-    ddz = -a * k * k * np.sin(k * x) * ref.speed**2
+    zc, dzc, ddzc = model.centreline(x)  # z_d(t) = z_c(x_d(t)) + offset, ẋ_d = speed
     v = np.full_like(t, ref.speed)
-    return np.vstack([x, z, v, dz, np.zeros_like(t), ddz])
+    return np.vstack([x, zc + ref.offset, v, dzc * ref.speed, np.zeros_like(t), ddzc * ref.speed**2])
 
 
 def reference_trajectory(model: MicroRobotModel, ref: CentrelineReference, duration: float) -> PiecewisePolynomial:
