@@ -18,6 +18,7 @@ import math
 import numpy as np
 from scipy.special import hyp2f1
 
+from drake_smc.sliding import sig
 from drake_smc.validation import require_odd_ratio, require_positive
 
 
@@ -149,5 +150,4 @@ def reduced_sliding_rate(x1: float, alpha: float, beta: float, p: int, q: int) -
     roots, and only sig is real in floating point for ``x1 < 0``). ``α = 0`` gives the NTSM.
     """
     c = q / p
-    y = x1 + alpha * math.copysign(abs(x1) ** (p / q), x1)
-    return -(beta**c) * math.copysign(abs(y) ** c, y)
+    return -(beta**c) * sig(x1 + alpha * sig(x1, p / q), c)

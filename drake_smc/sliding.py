@@ -133,6 +133,12 @@ def boundary_layer(s: Any, eps: float) -> Any:
     return _elementwise(_boundary_layer_scalar, arr, eps)
 
 
+def switching(s: float, eps: float) -> float:
+    """The reaching-law switch of a float ``s``: ``sgn(s)`` for ``eps = 0``, the boundary layer
+    ``s/(|s|+ε)`` for ``eps > 0`` (the chapter-1 and chapter-5 laws take either)."""
+    return boundary_layer(s, eps) if eps > 0 else sgn(s)
+
+
 def _saturation_scalar(s: Any, eps: float) -> Any:
     if isinstance(s, _SCALAR_FLOAT):
         return min(max(s / eps, -1.0), 1.0)

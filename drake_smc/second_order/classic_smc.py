@@ -5,6 +5,7 @@ boundary layer ``s/(|s|+ε)`` in place of ``sgn`` (text after (4.4.18))."""
 from __future__ import annotations
 
 from drake_smc.second_order._controller_base import SecondOrderRegulator
+from drake_smc.sliding import linear_surface, switching
 from drake_smc.validation import require_positive
 
 
@@ -15,9 +16,8 @@ def classic_smc_control(
 
     For (1.1.1) ``f = -x1^3`` and this is exactly ``x1^3 - c x2 - M sgn(s)``.
     """
-    s = x2 + c * x1
-    switch = s / (abs(s) + eps) if eps > 0 else (1.0 if s > 0 else (-1.0 if s < 0 else 0.0))
-    return -f - c * x2 - M * switch, s
+    s = linear_surface(x1, x2, c)  # (1.1.2)
+    return -f - c * x2 - M * switching(s, eps), s
 
 
 class ClassicSmcController(SecondOrderRegulator):
@@ -27,10 +27,11 @@ class ClassicSmcController(SecondOrderRegulator):
         require_positive("c", c)
         require_positive("M", M)
         require_positive("eps (boundary layer width)", eps, allow_zero=True)
-        super().__init__("smc_controller")
+        super().__init__("smc_controller", cubic_coefficient)
         self.c, self.M, self.eps = float(c), float(M), float(eps)
-        self.cubic_coefficient = float(cubic_coefficient)
 
     def _law(self, x1: float, x2: float) -> tuple[float, float]:
-        f = -self.cubic_coefficient * x1 * x1 * x1
-        return classic_smc_control(x1, x2, self.c, self.M, self.eps, f)
+        return classic_smc_control(x1, x2, self.c, self.M, self.eps, self._drift(x1))
+
+    def _surface(self, x1: float, x2: float) -> float:
+        return linear_surface(x1, x2, self.c)

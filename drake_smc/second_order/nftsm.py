@@ -8,10 +8,8 @@ replaces ``sgn(s)`` by the boundary layer ``s/(|s|+ε)``, ε = 0.01.
 
 from __future__ import annotations
 
-import math
-
 from drake_smc.second_order._controller_base import SecondOrderRegulator
-from drake_smc.sliding import check_terminal_exponents
+from drake_smc.sliding import check_terminal_exponents, nftsm_surface, sig, switching
 from drake_smc.validation import require_positive
 
 
@@ -32,14 +30,10 @@ def nftsm_control(
     ``s/(|s|+ε)``; ``f`` is the known drift ``f(x)`` of (5.2.1) at this state (``g = 1``).
     """
     a = p / q
-    ax1 = abs(x1)
-    ax2 = abs(x2)
-    s = x1 + alpha * math.copysign(ax1**a, x1) + math.copysign(ax2**a, x2) / beta
-    switch = s / (abs(s) + eps) if eps > 0 else (1.0 if s > 0 else (-1.0 if s < 0 else 0.0))
+    s = nftsm_surface(x1, x2, alpha, beta, p, q)  # (5.3.2)
     # β (q/p) sig^{2-p/q}(x2) (α (p/q) |x1|^{p/q-1} + 1), the equivalent-control term
-    equivalent = beta / a * math.copysign(ax2 ** (2.0 - a), x2) * (alpha * a * ax1 ** (a - 1) + 1)
-    u = -(f + equivalent + gain * switch)
-    return u, s
+    equivalent = beta / a * sig(x2, 2.0 - a) * (alpha * a * abs(x1) ** (a - 1) + 1)
+    return -(f + equivalent + gain * switching(s, eps)), s
 
 
 class NftsmController(SecondOrderRegulator):
@@ -62,12 +56,13 @@ class NftsmController(SecondOrderRegulator):
         require_positive("k", k)
         require_positive("zeta", zeta, allow_zero=True)
         require_positive("eps (boundary layer width)", eps, allow_zero=True)
-        super().__init__("nftsm_controller")
+        super().__init__("nftsm_controller", cubic_coefficient)
         self.alpha, self.beta, self.p, self.q = float(alpha), float(beta), int(p), int(q)
         self.gain = float(k) + float(zeta)
         self.eps = float(eps)
-        self.cubic_coefficient = float(cubic_coefficient)
 
     def _law(self, x1: float, x2: float) -> tuple[float, float]:
-        f = -self.cubic_coefficient * x1 * x1 * x1
-        return nftsm_control(x1, x2, self.alpha, self.beta, self.p, self.q, self.gain, self.eps, f)
+        return nftsm_control(x1, x2, self.alpha, self.beta, self.p, self.q, self.gain, self.eps, self._drift(x1))
+
+    def _surface(self, x1: float, x2: float) -> float:
+        return nftsm_surface(x1, x2, self.alpha, self.beta, self.p, self.q)

@@ -20,14 +20,13 @@ import math
 
 import numpy as np
 from pydrake.systems.framework import (
-    BasicVector,
     Context,
     PublishEvent,
     WitnessFunctionDirection,
 )
 
 from drake_smc.second_order._controller_base import SecondOrderRegulator
-from drake_smc.sliding import check_terminal_exponents
+from drake_smc.sliding import check_terminal_exponents, switching, tsm_surface
 from drake_smc.validation import require_positive
 
 
@@ -51,13 +50,12 @@ def tsm_control(
     """
     c = q / p
     ax1 = abs(x1)
-    s = x2 + beta * math.copysign(ax1**c, x1)
-    switch = s / (abs(s) + eps) if eps > 0 else (1.0 if s > 0 else (-1.0 if s < 0 else 0.0))
+    s = tsm_surface(x1, x2, beta, p, q)  # (5.2.2)
     if ax1 == 0.0:
         singular = 0.0 if x2 == 0.0 else math.copysign(math.inf, x2)
     else:
         singular = beta * c * ax1 ** (c - 1.0) * x2
-    return -(f + singular + gain * switch), s
+    return -(f + singular + gain * switching(s, eps)), s
 
 
 class TsmController(SecondOrderRegulator):
@@ -80,10 +78,9 @@ class TsmController(SecondOrderRegulator):
         require_positive("gain (zeta + eta)", gain)
         require_positive("eps (boundary layer width)", eps, allow_zero=True)
         require_positive("control_bound", control_bound)
-        super().__init__("tsm_controller")
+        super().__init__("tsm_controller", cubic_coefficient)
         self.beta, self.p, self.q = float(beta), int(p), int(q)
         self.gain, self.eps = float(gain), float(eps)
-        self.cubic_coefficient = float(cubic_coefficient)
         self.control_bound = float(control_bound)
         self._witnesses = []
         if crossing_velocity_tolerance is not None:
@@ -116,12 +113,12 @@ class TsmController(SecondOrderRegulator):
             )
 
     def _law(self, x1: float, x2: float) -> tuple[float, float]:
-        f = -self.cubic_coefficient * x1 * x1 * x1
-        return tsm_control(x1, x2, self.beta, self.p, self.q, self.gain, self.eps, f)
+        return tsm_control(x1, x2, self.beta, self.p, self.q, self.gain, self.eps, self._drift(x1))
 
-    def _calc_actuation(self, context: Context, output: BasicVector) -> None:
-        x = self._x.Eval(context)
-        u = self._law(float(x[0]), float(x[1]))[0]
+    def _surface(self, x1: float, x2: float) -> float:
+        return tsm_surface(x1, x2, self.beta, self.p, self.q)
+
+    def _check(self, context: Context, x, u: float) -> None:
         if not abs(u) <= self.control_bound:  # also catches NaN
             t = context.get_time()
             raise ControlSingularity(
@@ -132,4 +129,3 @@ class TsmController(SecondOrderRegulator):
                 np.array([x[0], x[1]]),
                 u,
             )
-        output.SetAtIndex(0, u)
