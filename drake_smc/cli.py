@@ -42,8 +42,8 @@ def _load_all(paths):
 
 
 def _print_outcome_tables(out: Path, scenario_file, outcomes) -> None:
-    from drake_smc.report import _read_record, _table_from_json
-    from drake_smc.runner import run_dir_for, sweep_table
+    from drake_smc.report import _table_from_json
+    from drake_smc.runner import _read_record, run_dir_for, sweep_table
 
     if scenario_file.sweep is not None:
         table = sweep_table(scenario_file, outcomes)

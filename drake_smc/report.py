@@ -4,7 +4,6 @@ each diagram's picture and the notes of ``docs/thesis_notes.md`` that concern th
 
 import base64
 import datetime as _dt
-import json
 import re
 from collections.abc import Sequence
 from pathlib import Path
@@ -17,6 +16,7 @@ from drake_smc.experiments.base import Table
 from drake_smc.runner import (
     TaskOutcome,
     _drake_version,
+    _read_record,
     run_dir_for,
     sweep_table,
     write_text_atomic,
@@ -60,13 +60,6 @@ def notes_by_chapter(path: Path = NOTES_PATH) -> dict[int, list[str]]:
         for c in chapters:
             out.setdefault(c, []).append("#" + section.strip())  # demote to level 3
     return out
-
-
-def _read_record(run_dir: Path) -> dict[str, Any] | None:
-    try:
-        return json.loads((run_dir / "metrics.json").read_text())
-    except (OSError, ValueError):
-        return None
 
 
 def _table_from_json(d: dict[str, Any]) -> Table:

@@ -15,12 +15,11 @@ from __future__ import annotations
 import numpy as np
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, MultibodyPlant
-from pydrake.multibody.tree import JointIndex
 from pydrake.systems.framework import BasicVector, Context, DiagramBuilder, LeafSystem
 
 from drake_smc.validation import as_finite_vector, require_positive
 from drake_smc.wam.parameters import NUM_JOINTS, PARAMETER_SET_NAMES, WamParameters, as_parameters
-from drake_smc.wam.urdf import JOINT_NAMES, MODEL_NAME, make_wam_urdf, wam_urdf_path
+from drake_smc.wam.urdf import JOINT_NAMES, make_wam_urdf, wam_urdf_path
 
 # Velocity scale of the smooth Coulomb friction, rad/s: below it the friction torque fades
 # linearly to zero (tanh), which keeps the continuous plant non-stiff.
@@ -66,11 +65,12 @@ class JointCoulombFriction(LeafSystem):
         require_positive("joint_friction (N·m)", self._friction, allow_zero=True)
         require_positive("velocity_scale (rad/s)", velocity_scale)
         self._scale = float(velocity_scale)
-        self.DeclareVectorInputPort("state", 2 * NUM_JOINTS)
+        self._state_port = self.DeclareVectorInputPort("state", 2 * NUM_JOINTS)
         self.DeclareVectorOutputPort("generalized_force", NUM_JOINTS, self._calc)
 
     def _calc(self, context: Context, output: BasicVector) -> None:
-        v = self.get_input_port(0).Eval(context)[NUM_JOINTS:]
+        # Runs at every integrator stage: keep the port, not a get_input_port lookup per call.
+        v = self._state_port.Eval(context)[NUM_JOINTS:]
         output.SetFromVector(coulomb_friction_torque(v, self._friction, self._scale))
 
 
@@ -113,13 +113,3 @@ def make_wam_plant(
     _apply_damping(plant, instance, joint_damping)
     plant.Finalize()
     return plant
-
-
-def wam_model_instance(plant: MultibodyPlant):
-    """The WAM's model instance in ``plant``."""
-    return plant.GetModelInstanceByName(MODEL_NAME)
-
-
-def wam_joint_indices(plant: MultibodyPlant) -> list[JointIndex]:
-    instance = wam_model_instance(plant)
-    return [plant.GetJointByName(name, instance).index() for name in JOINT_NAMES]

@@ -1,8 +1,9 @@
 """WAM tracking control laws (thesis 4.4.2 and 5.5) as plain numpy functions.
 
 Every law is written in computed-torque form ``τ = M(q) v + C(q, q̇) + G(q)``: the function returns
-the commanded acceleration ``v`` (and the sliding variable the law drives to zero); the torque is
-:func:`computed_torque` with the nominal model's terms (or Drake's ``InverseDynamics`` system).
+the commanded acceleration ``v`` (and the sliding variable the law drives to zero); the torque comes
+from the nominal model's inverse dynamics (Drake's ``InverseDynamics`` system, or the thesis's
+Newton-Euler model), see :mod:`drake_smc.wam_control.nominal`.
 Vectors hold one entry per joint; gains are the diagonals of the thesis's diagonal matrices.
 
 Errors follow the thesis: ``e = q - q_d``, ``ė = q̇ - q̇_d``.
@@ -36,11 +37,6 @@ from drake_smc.sliding import (
 from drake_smc.validation import as_finite_vector, require_choice, require_positive
 
 SWITCHING_MODES = ("per_joint", "vector", "sign")
-
-
-def computed_torque(mass_matrix: np.ndarray, bias: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """``τ = M v + (C + G)``: the common structure of (4.4.11), (4.4.18) and (5.5.3)."""
-    return mass_matrix @ v + bias
 
 
 def backstepping_acceleration(
