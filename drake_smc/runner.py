@@ -31,7 +31,7 @@ matplotlib.use("Agg")
 import numpy as np
 
 import drake_smc
-from drake_smc.experiments.base import ExperimentResult, Table, jsonable, percent_difference
+from drake_smc.experiments.base import ExperimentResult, Table, jsonable
 from drake_smc.scenario import ScenarioFile, ScenarioPoint, dump_scenario, load_scenario_file
 
 PARTIAL_MARK = ".partial-"
@@ -330,7 +330,7 @@ def sweep_table(scenario_file: ScenarioFile, outcomes: Sequence[TaskOutcome]) ->
     columns = list(axis_names)
     for m in metric_names:
         if has_thesis[m]:
-            columns += [f"{m} ours", f"{m} thesis", f"{m} diff (%)"]
+            columns += [f"{m} ours", f"{m} thesis"]  # diff (%) added by Table.with_differences
         else:
             columns.append(m)
     from drake_smc.scenario import _label_value
@@ -344,11 +344,10 @@ def sweep_table(scenario_file: ScenarioFile, outcomes: Sequence[TaskOutcome]) ->
             ours = metrics.get(m, float("nan")) if o and o.status != "failed" else float("nan")
             row.append(ours)
             if has_thesis[m]:
-                thesis = metrics.get(f"thesis_{m}", float("nan"))
-                row.append(thesis)
-                row.append(percent_difference(ours, thesis))
+                row.append(metrics.get(f"thesis_{m}", float("nan")))
         rows.append(row)
-    return Table(sweep.table.name or scenario_file.name, sweep.table.title or scenario_file.description, columns, rows)
+    table = Table(sweep.table.name or scenario_file.name, sweep.table.title or scenario_file.description, columns, rows)
+    return table.with_differences()
 
 
 def write_sweep_summary(out: Path, scenario_file: ScenarioFile, outcomes: Sequence[TaskOutcome]) -> Path | None:
