@@ -286,3 +286,22 @@ def test_gradient_command_inverts_the_plant_on_the_reference():
         plant.GetInputPort("magnetic_gradient").FixValue(pc, cmd.GetOutputPort("magnetic_gradient").Eval(cc))
         xdot = plant.EvalTimeDerivatives(pc).CopyToVector()
         np.testing.assert_allclose(xdot, r[[1, 2, 4, 5]], rtol=1e-12, atol=1e-14)
+
+
+def test_thesis_average_is_shown_only_beside_averages_of_the_thesis_cases():
+    # Five cases of one's own at the thesis's x(0) and 10 s: per-case thesis cells are n/a, and so
+    # must be the average's (it is the mean of other cases than the thesis's).
+    from drake_smc.experiments.optimal_smc import THESIS_AVERAGE, _example_tables, thesis_cases
+
+    cases = thesis_cases(2)
+    run_cases = list(range(len(cases)))
+    controllers = ["smc", "optimal_smc"]
+    J = {(i, c): np.array([1.0 + i, 2.0 + i]) for i in run_cases for c in controllers}
+    for applies in (False, True):
+        (table,) = _example_tables(2, cases, run_cases, controllers, J, True, applies, 10.0)
+        average = dict(zip(table.columns, table.rows[-1]))
+        assert average["SMC J1 ours"] == pytest.approx(3.0)
+        if applies:
+            assert average["SMC J1 thesis"] == THESIS_AVERAGE[2]["smc"][0]
+        else:
+            assert math.isnan(average["SMC J1 thesis"])

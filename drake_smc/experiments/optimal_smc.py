@@ -289,7 +289,7 @@ class OptimalSmcExample:
                 metrics[f"J2_{key}"] = float(J[(i, ctrl_name)][1])
                 metrics[f"final_abs_x1_{key}"] = float(abs(x_final[0]))
                 thesis = _thesis_lookup(self.example, cases[i]) if compare else None
-                tkey = "hjb" if ctrl_name in _HJB else ctrl_name  # the thesis's one "HJB" column
+                tkey = _thesis_key(ctrl_name)
                 if thesis and tkey in thesis:
                     metrics[f"thesis_J1_{key}"], metrics[f"thesis_J2_{key}"] = thesis[tkey]
                 if ctrl_name == "hjb" and cases[i].a == 0.0 and cases[i].b == 0.0 and design.x0[0] != 0:
@@ -304,14 +304,19 @@ class OptimalSmcExample:
                         logs[f"t_{ctrl_name}_{name}"] = log.sample_times().copy()
                         logs[f"{name}_{ctrl_name}"] = log.data().copy()
         _ordering_metrics(metrics, J, run_cases, controllers)
-        tables = _example_tables(self.example, cases, run_cases, controllers, J, compare, settings.duration)
+        # The thesis's averages are over its own five cases: comparable only when we ran exactly those.
+        thesis_averages = compare and len(run_cases) == len(THESIS_J[self.example]) and not self.disturbances
+        tables = _example_tables(
+            self.example, cases, run_cases, controllers, J, compare, thesis_averages, settings.duration
+        )
         for ctrl_name in controllers:
             for k, idx in (("J1", 0), ("J2", 1)):
                 vals = [J[(i, ctrl_name)][idx] for i in run_cases]
                 metrics[f"{k}_average_{ctrl_name}"] = float(np.mean(vals))
-                if compare and len(run_cases) == len(THESIS_J[self.example]) and not self.disturbances:
-                    tkey = "hjb" if ctrl_name in _HJB else ctrl_name
-                    metrics[f"thesis_{k}_average_{ctrl_name}"] = THESIS_AVERAGE[self.example][tkey][idx]
+                if thesis_averages:
+                    metrics[f"thesis_{k}_average_{ctrl_name}"] = THESIS_AVERAGE[self.example][_thesis_key(ctrl_name)][
+                        idx
+                    ]
         diverged = {c: metrics.get(f"diverged_at_s_case{self.figure_case}_{c}") for c in controllers}
         figures = _example_figures(self.example, logs, controllers, cases[self.figure_case], diverged)
         return ExperimentResult(metrics=metrics, tables=tables, logs=logs, figures=figures, diagram=diagram)
@@ -333,11 +338,19 @@ def _ordering_metrics(metrics: dict, J: dict, run_cases: list[int], controllers:
     metrics["J2_order_holds_all_cases"] = bool(ok2)
 
 
-def _example_tables(example, cases, run_cases, controllers, J, compare, duration) -> list[Table]:
+def _thesis_key(controller: str) -> str:
+    """The thesis's column for a controller: both HJB laws share its one "HJB" column."""
+    return "hjb" if controller in _HJB else controller
+
+
+def _example_tables(example, cases, run_cases, controllers, J, compare, thesis_averages, duration) -> list[Table]:
     def thesis_val(i, c, k):
         vals = _thesis_lookup(example, cases[i]) if compare else None
-        c = "hjb" if c in _HJB else c
+        c = _thesis_key(c)
         return vals[c][k] if vals and c in vals else float("nan")
+
+    def thesis_average(c, k):
+        return THESIS_AVERAGE[example][_thesis_key(c)][k] if thesis_averages else float("nan")
 
     note = (
         f"Ours: J integrated inside the diagram over [0, {duration:g}] s. Thesis values apply to the "
@@ -357,9 +370,7 @@ def _example_tables(example, cases, run_cases, controllers, J, compare, duration
                 rows.append(row)
             avg = ["Average"]
             for c in controllers:
-                tc = "hjb" if c in _HJB else c
-                t = THESIS_AVERAGE[1][tc][k] if compare and len(run_cases) == 5 else float("nan")
-                avg += [float(np.mean([J[(i, c)][k] for i in run_cases])), t]
+                avg += [float(np.mean([J[(i, c)][k] for i in run_cases])), thesis_average(c, k)]
             rows.append(avg)
             title = f"{sym_} (dimensionless cost) for the three controls, Example 1"
             out.append(Table(name=name, title=title, columns=cols, rows=rows, notes=note))
@@ -378,8 +389,7 @@ def _example_tables(example, cases, run_cases, controllers, J, compare, duration
     avg = ["Average"]
     for c in controllers:
         for k in (0, 1):
-            t = THESIS_AVERAGE[2][c][k] if compare and len(run_cases) == 5 else float("nan")
-            avg += [float(np.mean([J[(i, c)][k] for i in run_cases])), t]
+            avg += [float(np.mean([J[(i, c)][k] for i in run_cases])), thesis_average(c, k)]
     rows.append(avg)
     return [
         Table(name="Table 6.3", title="J1 and J2 for the two controls, Example 2", columns=cols, rows=rows, notes=note)
