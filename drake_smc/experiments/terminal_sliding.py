@@ -14,7 +14,7 @@ from matplotlib.figure import Figure
 from pydrake.systems.analysis import SimulatorConfig
 
 from drake_smc import metrics
-from drake_smc.experiments.base import ExperimentResult, RunSettings, Table
+from drake_smc.experiments.base import ExperimentResult, RunSettings, Table, percent_difference
 from drake_smc.second_order import (
     ClassicSmcController,
     NftsmController,
@@ -25,7 +25,6 @@ from drake_smc.second_order import (
 )
 from drake_smc.settling import (
     alpha_from_bound,
-    check_series_convergence,
     nftsm_settling_time,
     nftsm_settling_time_exact,
     ntsm_settling_time,
@@ -50,10 +49,6 @@ def _thesis_row(x0: float) -> tuple[float, float, float]:
         if math.isclose(key, x0):
             return row
     return (math.nan, math.nan, math.nan)
-
-
-def _rel(ours: float, thesis: float) -> float:
-    return abs(ours - thesis) / abs(thesis) if np.isfinite(thesis) else math.nan
 
 
 def _witness_config(simulator: SimulatorConfig) -> SimulatorConfig:
@@ -93,8 +88,6 @@ class SettlingTimeStudy:
             raise ValueError(f"x1_initial: every entry must be non-zero, got {x0.tolist()}")
         if not self.series_terms or any(int(n) != n or n < 1 for n in self.series_terms):
             raise ValueError(f"series_terms: need integers >= 1, got {self.series_terms}")
-        for x in x0:
-            check_series_convergence(x, alpha_from_bound(abs(x), self.p, self.q), self.p, self.q)
 
     def run(self, settings: RunSettings) -> ExperimentResult:
         self.validate()
@@ -202,7 +195,7 @@ class SettlingTimeStudy:
             ("ntsm_simulated_s", 2),
         ):
             m[f"max_relative_difference_{key}"] = float(
-                np.nanmax([_rel(v, r[idx]) for v, r in zip(cols[key], thesis)] + [0.0])
+                np.nanmax([abs(percent_difference(v, r[idx])) / 100.0 for v, r in zip(cols[key], thesis)] + [0.0])
             )
         m["nftsm_faster_than_ntsm_everywhere"] = bool(
             all(a < b for a, b in zip(cols["nftsm_simulated_s"], cols["ntsm_simulated_s"]))
@@ -315,7 +308,7 @@ class SecondOrderNftsmcStudy:
             "max_abs_control": float(np.max(np.abs(u))),
             "final_state": x[:, -1].tolist(),
             "rms_u_plus_disturbance_after_steady": (
-                float(np.sqrt(np.mean(residual[steady] ** 2))) if steady.sum() > 1 else math.nan
+                float(metrics.rmse(tu[steady], residual[steady])[0]) if steady.sum() > 1 else math.nan
             ),
             "disturbance_amplitude": self.disturbance_amplitude,
             "max_abs_sliding_variable_after_steady": (
