@@ -17,7 +17,7 @@ from pydrake.systems.primitives import LogVectorOutput, Sine
 from drake_smc.optimal.comparison import hjb_value_example1
 from drake_smc.optimal.controller import OptimalSlidingModeController
 from drake_smc.optimal.cost import RunningCost
-from drake_smc.optimal.examples_systems import ChainIntegratorPlant, example1_drift
+from drake_smc.optimal.examples_systems import Example1Plant, example1_drift
 
 
 def main() -> None:
@@ -28,7 +28,7 @@ def main() -> None:
 
     x0 = 0.1
     builder = DiagramBuilder()
-    plant = builder.AddNamedSystem("plant", ChainIntegratorPlant(1, example1_drift, [x0]))
+    plant = builder.AddNamedSystem("plant", Example1Plant(x0))
     zeta = builder.AddNamedSystem("disturbance", Sine(0.01, 4 * np.pi, 0.0, 1))  # 0.01 sin 4πt
     # Steps 1-5 of §6.5: s = x + φ, M = 5, ε = 0.1 (η = 50), L = ½x², critic ½(w·x̄)² + ½|w|².
     controller = builder.AddNamedSystem(

@@ -19,7 +19,8 @@ from drake_smc.optimal.controller import OptimalSlidingModeController
 from drake_smc.optimal.cost import RunningCost
 from drake_smc.optimal.examples_systems import (
     AddSinusoidalDisturbance,
-    ChainIntegratorPlant,
+    Example1Plant,
+    Example2Plant,
     example1_drift,
     example2_drift,
 )
@@ -129,13 +130,11 @@ def make_example_diagram(
     require_choice("controller", controller, CONTROLLERS)
     if controller in _HJB and example != 1:
         raise ValueError(f"controller {controller!r} (6.6.23) exists for example 1 only")
-    n = 1 if example == 1 else 2
-    drift = example1_drift if example == 1 else example2_drift
     builder = DiagramBuilder()
-    plant = builder.AddNamedSystem("plant", ChainIntegratorPlant(n, drift, design.x0))
+    plant = builder.AddNamedSystem("plant", Example1Plant(design.x0[0]) if example == 1 else Example2Plant(design.x0))
     zeta = AddSinusoidalDisturbance(builder, disturbance.a, disturbance.b, disturbance.omega)
     ctrl = builder.AddNamedSystem("controller", _controller(example, controller, design))
-    cost = builder.AddNamedSystem("cost", RunningCost(n, 1))
+    cost = builder.AddNamedSystem("cost", RunningCost(len(design.x0), 1))
     builder.Connect(plant.get_output_port(), ctrl.get_input_port())
     builder.Connect(ctrl.GetOutputPort("control"), plant.GetInputPort("actuation"))
     builder.Connect(zeta, plant.GetInputPort("disturbance"))

@@ -10,6 +10,7 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 from scipy.integrate import quad
 
+from drake_smc.optimal.surface import integral_surface
 from drake_smc.sliding import boundary_layer
 from drake_smc.validation import as_finite_vector, require_positive
 
@@ -23,8 +24,7 @@ def boundary_layer_smc_law(x: np.ndarray, f_x: float, lam: np.ndarray, k: float,
     n = 1 (``lam`` empty, s = x, f = -x³) is (6.6.17) ``u = x³ - k s/(|s|+ε)``; n = 2 (s = x_2 + λ x_1,
     f = -10 sin x_1) is (6.6.32) ``u = 10 sin x_1 - λ x_2 - k s/(|s|+ε)``.
     """
-    n = len(x)
-    s = float(np.dot(lam, x[: n - 1]) + x[n - 1])
+    s = integral_surface(x, lam, 0.0)  # (6.3.3) with φ = 0
     return -f_x - float(np.dot(lam, x[1:])) - k * boundary_layer(s, epsilon)
 
 
@@ -36,7 +36,7 @@ class BoundaryLayerSlidingModeController(LeafSystem):
 
     def __init__(self, *, lam: np.ndarray | list[float], k: float, epsilon: float, f: Callable[[np.ndarray], float]):
         super().__init__()
-        self._lam = as_finite_vector("lam", lam) if len(np.atleast_1d(lam)) else np.zeros(0)
+        self._lam = as_finite_vector("lam", lam)
         require_positive("k", k)
         require_positive("epsilon", epsilon)
         self._k, self._eps, self._f = float(k), float(epsilon), f

@@ -17,7 +17,6 @@ from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
 from drake_smc.optimal.augmented import (
     hjb_residual_rhs,
-    input_vector,
     lyapunov_rate,
     optimal_phi_rate,
 )
@@ -70,7 +69,7 @@ class OptimalSlidingModeController(LeafSystem):
     ):
         super().__init__()
         # Step 1: the sliding surface (6.3.3) s = Σ c_i x_i + x_n + φ.
-        self._c = as_finite_vector("c", c) if len(np.atleast_1d(c)) else np.zeros(0)
+        self._c = as_finite_vector("c", c)
         n = self._c.size + 1
         self._n = n
         # Step 2: M > max|ζ| and the boundary-layer width ε; η = M/ε.
@@ -79,8 +78,7 @@ class OptimalSlidingModeController(LeafSystem):
         require_positive("degeneracy_threshold", degeneracy_threshold)
         self._M, self._eps, self._eta = float(M), float(epsilon), float(M) / float(epsilon)
         # Step 3: F(x̄), G (6.3.11) and f̄ (6.3.13): drake_smc.optimal.augmented, evaluated inline in
-        # _terms for speed.
-        self._G = input_vector(n)
+        # _terms for speed (G = [0, …, -1, 1] enters only as Gᵀλ).
         if not callable(f) or not callable(L):
             raise ValueError("f and L must be callables f(x, t) -> float and L(x) -> float")
         self._f, self._L = f, L
@@ -146,13 +144,13 @@ class OptimalSlidingModeController(LeafSystem):
         g_lam = lam[n] - lam[n - 1]  # Gᵀλ with G = [0, …, -1, 1]
         v = optimal_phi_rate(fbar, g_lam)  # Step 7: v* (6.3.16)
         self._memo_key = key
-        self._memo = (x, F, s, fx, fbar, V, dh_dw, lam, g_lam, v)
+        self._memo = (x, F, s, fx, fbar, V, dh_dw, lam, g_lam, v, chain, self._L(x))
         return self._memo
 
     # -- Steps 6-7: weight update and φ̇ = v* ---------------------------------------------------
     def DoCalcTimeDerivatives(self, context: Context, derivatives) -> None:
-        x, F, _, _, fbar, _, S, lam, g_lam, v = self._terms(context)
-        r = hjb_residual_rhs(self._L(x), lam, F, fbar, g_lam)  # (6.3.24)-(6.3.25)
+        _, F, _, _, fbar, _, S, lam, g_lam, v, _, L = self._terms(context)
+        r = hjb_residual_rhs(L, lam, F, fbar, g_lam)  # (6.3.24)-(6.3.25)
         w_dot = minimum_norm_weight_rate(S, r, self._threshold)  # Step 6: (6.3.26)
         out = self._deriv_buffer
         out[0] = v
@@ -161,9 +159,9 @@ class OptimalSlidingModeController(LeafSystem):
 
     # -- Step 8: the control law -----------------------------------------------------------------
     def CalcControl(self, context: Context, output: BasicVector) -> None:
-        x, _, s, fx, _, _, _, _, _, v = self._terms(context)
+        _, _, s, fx, _, _, _, _, _, v, chain, _ = self._terms(context)
         # (6.3.4) with φ̇ = v*; inside |s| <= ε this is exactly (6.3.8).
-        u = -np.dot(self._c, x[1:]) - fx - v - self._M * saturation(s, self._eps)
+        u = -chain - fx - v - self._M * saturation(s, self._eps)
         output.SetAtIndex(0, u)
 
     def CalcSlidingSurface(self, context: Context, output: BasicVector) -> None:
@@ -172,8 +170,8 @@ class OptimalSlidingModeController(LeafSystem):
         output.SetAtIndex(0, integral_surface(x, self._c, phi))
 
     def CalcCriticValue(self, context: Context, output: BasicVector) -> None:
-        x, _, _, _, _, V, _, _, g_lam, v = self._terms(context)
-        output.SetFromVector([V, lyapunov_rate(self._L(x), g_lam), v])
+        _, _, _, _, _, V, _, _, g_lam, v, _, L = self._terms(context)
+        output.SetFromVector([V, lyapunov_rate(L, g_lam), v])
 
     # -- Step 9: φ(0) so that s(0) = 0 -------------------------------------------------------------
     def SetInitialState(self, context: Context, x0: np.ndarray, w0: np.ndarray | None = None) -> None:
