@@ -9,6 +9,8 @@ import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
 from pydrake.systems.framework import Context, Diagram, EventStatus
 
+DEFAULT_STATE_BOUND = 1e6  # |state| beyond this counts as diverged (any unit: it only catches blow-ups)
+
 
 class SimulationDiverged(RuntimeError):
     """The state became non-finite or left the admissible bound. Carries the time and state."""
@@ -31,21 +33,40 @@ class SimulationOutcome:
         return self.simulated_time / self.wall_time if self.wall_time > 0 else float("inf")
 
 
+def check_state_samples(t: np.ndarray, x: np.ndarray, bound: float = DEFAULT_STATE_BOUND, what: str = "state") -> None:
+    """Raise :class:`SimulationDiverged` at the first column of ``x`` (n, N), sampled at ``t`` (N,),
+    that is non-finite or beyond ``±bound``: the after-run form of :func:`simulate`'s monitor."""
+    x = np.asarray(x, dtype=float).reshape(-1, np.size(t))
+    # NaN compares False, so one test catches non-finite and out-of-bound entries.
+    bad = ~np.all(np.abs(x) <= bound, axis=0)
+    if np.any(bad):
+        k = int(np.argmax(bad))
+        tk = float(np.atleast_1d(t)[k])
+        raise SimulationDiverged(
+            f"simulation diverged at t = {tk:.6g} s: {what} {np.array2string(x[:, k], precision=4)} "
+            f"is non-finite or beyond ±{bound:g}",
+            tk,
+            x[:, k].copy(),
+        )
+
+
 def simulate(
     diagram: Diagram,
     duration: float,
     config: SimulatorConfig | None = None,
     *,
     context: Context | None = None,
-    state_bound: float = 1e6,
+    state_bound: float = DEFAULT_STATE_BOUND,
     check_every_step: bool = True,
 ) -> SimulationOutcome:
     """Advance ``diagram`` from ``context`` (default: its default context) to ``duration`` seconds.
 
     A monitor stops the run as soon as any continuous or discrete state is non-finite or exceeds
     ``state_bound`` in magnitude, and raises :class:`SimulationDiverged` naming the time and the state,
-    instead of a silent NaN or a hung integrator. Integrator failures (step size below the minimum)
-    are re-raised as :class:`SimulationDiverged` too.
+    instead of a silent NaN or a hung integrator. ``check_every_step=False`` drops the per-step monitor
+    (it costs Python at every step) and checks the final state once instead; a caller can check its
+    logs with :func:`check_state_samples`. Integrator failures (step size below the minimum) are
+    re-raised as :class:`SimulationDiverged` too.
     """
     if not (np.isfinite(duration) and duration > 0):
         raise ValueError(f"duration must be finite and > 0 s, got {duration}")
@@ -54,15 +75,17 @@ def simulate(
     root = simulator.get_mutable_context()
     diverged: dict[str, object] = {}
 
+    discrete_groups = range(root.num_discrete_state_groups())
+
     def _state_vector(ctx: Context) -> np.ndarray:
-        parts = [ctx.get_continuous_state_vector().CopyToVector()]
-        for i in range(ctx.num_discrete_state_groups()):
-            parts.append(ctx.get_discrete_state(i).get_value())
-        return np.concatenate(parts) if parts else np.zeros(0)
+        x = ctx.get_continuous_state_vector().CopyToVector()
+        if not discrete_groups:
+            return x
+        return np.concatenate([x, *(ctx.get_discrete_state(i).get_value() for i in discrete_groups)])
 
     def _monitor(ctx: Context):
         x = _state_vector(ctx)
-        if x.size and not (np.all(np.isfinite(x)) and np.max(np.abs(x)) <= state_bound):
+        if not np.abs(x).max(initial=0.0) <= state_bound:  # NaN compares False
             diverged["t"] = ctx.get_time()
             diverged["x"] = x
             return EventStatus.ReachedTermination(diagram, "state diverged")
@@ -70,6 +93,7 @@ def simulate(
 
     if check_every_step:
         simulator.set_monitor(_monitor)
+    t0 = root.get_time()
     start = time.perf_counter()
     try:
         simulator.AdvanceTo(duration)
@@ -88,4 +112,6 @@ def simulate(
             t,
             x,
         )
-    return SimulationOutcome(simulator, root, wall, root.get_time() - 0.0)
+    if not check_every_step:
+        check_state_samples(np.array([root.get_time()]), _state_vector(root), state_bound, "final state")
+    return SimulationOutcome(simulator, root, wall, root.get_time() - t0)

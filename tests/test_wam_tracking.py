@@ -307,8 +307,7 @@ def test_law_kernels_equal_the_vector_laws():
 
 
 def test_family_sampling_modes_and_after_run_divergence_check():
-    from drake_smc.experiments.wam_tracking import check_logged_state
-    from drake_smc.simulation import SimulationDiverged
+    from drake_smc.simulation import SimulationDiverged, check_state_samples
 
     results = {}
     for sampling, check in (("zero_order_hold", True), ("discrete_controller", False)):
@@ -323,10 +322,12 @@ def test_family_sampling_modes_and_after_run_divergence_check():
         WamTracking(control_period=0.002, sampling="first_order_hold").validate()
     t = np.arange(5) * 0.002
     state = np.zeros((8, 5))
-    check_logged_state({"t": t, "state": state}, np.zeros(8), 0.008)  # finite: no error
+    check_state_samples(t, state)  # finite: no error
     state[2, 3] = np.nan
     with pytest.raises(SimulationDiverged, match=r"t = 0\.006") as info:
-        check_logged_state({"t": t, "state": state}, np.zeros(8), 0.008)
+        check_state_samples(t, state)
     assert info.value.time == pytest.approx(0.006)
-    with pytest.raises(SimulationDiverged, match="final state"):
-        check_logged_state({"t": t, "state": np.zeros((8, 5))}, np.full(8, 2e6), 0.008)
+    state[2, 3] = 0.0
+    state[5, 1] = 2e6  # beyond the default bound 1e6
+    with pytest.raises(SimulationDiverged, match=r"t = 0\.002"):
+        check_state_samples(t, state)

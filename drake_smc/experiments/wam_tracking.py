@@ -16,7 +16,7 @@ import numpy as np
 
 from drake_smc import metrics as m
 from drake_smc.experiments.base import ExperimentResult, RunSettings, Table
-from drake_smc.simulation import SimulationDiverged, simulate
+from drake_smc.simulation import check_state_samples, simulate
 from drake_smc.validation import as_finite_vector, require_choice, require_in_range, require_positive
 from drake_smc.wam.parameters import PARAMETER_SET_NAMES
 from drake_smc.wam_control import thesis_data
@@ -147,9 +147,8 @@ class WamTracking:
             diagram, settings.duration, settings.simulator, context=context, check_every_step=self.check_every_step
         )
         logs = read_logs(handles, outcome.context)
-        if not self.check_every_step:
-            ctx = outcome.context
-            check_logged_state(logs, ctx.get_continuous_state_vector().CopyToVector(), ctx.get_time())
+        if not self.check_every_step:  # simulate() checked the final state; check the logged ones too
+            check_state_samples(logs["t"], logs["state"])
         per_joint = tracking_metrics(logs, self.settling_band)
         label = self.controller.label()
         joints = [self.joint - 1] if self.motion == "individual" else [0, 1, 2, 3]
@@ -216,36 +215,6 @@ class WamTracking:
             rows=rows,
             notes=f"Run length {duration:g} s (the thesis does not state its own). τ - G is the "
             "controller's torque without the nominal gravity term (the WAM compensates gravity itself).",
-        )
-
-
-STATE_BOUND = 1e6  # the bound of drake_smc.simulation.simulate's monitor
-
-
-def check_logged_state(
-    logs: dict[str, np.ndarray], final_state: np.ndarray, final_time: float, bound: float = STATE_BOUND
-) -> None:
-    """Raise :class:`SimulationDiverged` (time and state of the first bad sample) if a logged or
-    the final plant state is non-finite or beyond ``bound``: the after-run form of the
-    per-step monitor, at the logging period's resolution."""
-    x = logs["state"]
-    bad = ~np.all(np.isfinite(x) & (np.abs(np.nan_to_num(x, nan=np.inf)) <= bound), axis=0)
-    if np.any(bad):
-        k = int(np.argmax(bad))
-        t = float(logs["t"][k])
-        raise SimulationDiverged(
-            f"simulation diverged at t = {t:.6g} s: state {np.array2string(x[:, k], precision=4)} "
-            f"is non-finite or beyond ±{bound:g}",
-            t,
-            x[:, k].copy(),
-        )
-    if not (np.all(np.isfinite(final_state)) and np.max(np.abs(final_state), initial=0.0) <= bound):
-        t = float(final_time)
-        raise SimulationDiverged(
-            f"simulation diverged by t = {t:.6g} s: final state "
-            f"{np.array2string(final_state, precision=4)} is non-finite or beyond ±{bound:g}",
-            t,
-            final_state.copy(),
         )
 
 
