@@ -220,7 +220,7 @@ class MicroRobotTracking:
         }
         m["permittivity_error_percent"] = 100 * (m["permittivity_final"] / m["permittivity_true"] - 1)
         if steady.sum() > 2:
-            es = mean_abs(t[steady], run.error[:, steady]) * 1e6
+            es = mean_abs(t, run.error, self.steady_start) * 1e6
             m["steady_mean_error_x_um"], m["steady_mean_error_z_um"] = float(es[0]), float(es[1])
             tv = total_variation_rate(t, run.applied, self.steady_start)
             m["chattering_x_T_per_m_s"], m["chattering_z_T_per_m_s"] = float(tv[0]), float(tv[1])

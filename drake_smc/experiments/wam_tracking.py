@@ -233,19 +233,12 @@ def tracking_metrics(logs: dict[str, np.ndarray], settling_band: float) -> dict[
     tau = logs["actuation"]
     return {
         "rmse_mrad": m.rmse(t, e) * 1e3,
-        "steady_rmse_mrad": _rmse_after(t, e, STEADY_START_S) * 1e3,
+        "steady_rmse_mrad": m.rmse(t, e, STEADY_START_S) * 1e3,
         "mean_effort_without_gravity_Nm": m.mean_abs(t, logs["effort_without_gravity"]),
         "max_abs_torque_Nm": np.max(np.abs(tau), axis=1),
         "settling_time_s": m.settling_time(t, e, settling_band),
         "chattering_Nm_per_s": m.total_variation_rate(t, tau),
     }
-
-
-def _rmse_after(t: np.ndarray, e: np.ndarray, start: float) -> np.ndarray:
-    keep = t >= start
-    if np.count_nonzero(keep) < 2:
-        return np.full(e.shape[0], np.nan)
-    return m.rmse(t[keep], e[:, keep])
 
 
 def tracking_figure(logs: dict[str, np.ndarray], title: str, joints: list[int], max_points: int = 1500):
