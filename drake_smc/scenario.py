@@ -124,7 +124,6 @@ class ScenarioPoint:
     label: str  # "" for a scenario without sweep, else e.g. "joint=1,omega=0.6"
     overrides: dict[str, Any]
     scenario: Scenario
-    text: str  # the exact YAML this point was loaded from
 
 
 @dc.dataclass
@@ -328,16 +327,15 @@ def _load_point(path: Path, raw: dict, label: str, overrides: dict[str, Any]) ->
         _check_keys(raw, Scenario, "")
     except ScenarioError as err:
         raise ScenarioError(f"{where}: {err}") from None
-    text = dump_untyped(raw)
     try:
-        scenario = yaml_load_typed(schema=Scenario, data=text)
+        scenario = yaml_load_typed(schema=Scenario, data=dump_untyped(raw))
     except (RuntimeError, ValueError, TypeError, AssertionError) as err:
         raise ScenarioError(f"{where}: {err}") from err
     try:
         scenario.validate()
     except ValueError as err:
         raise ScenarioError(f"{where}: {err}") from err
-    return ScenarioPoint(label, overrides, scenario, text)
+    return ScenarioPoint(label, overrides, scenario)
 
 
 def load_scenario_file(path: str | Path) -> ScenarioFile:

@@ -137,6 +137,9 @@ class NewtonEulerWam:
     def _inverse_dynamics_unchecked(self, q, qd, qdd) -> list[float]:
         return self._rnea(q, qd, qdd, self._g)
 
+    def _gravity_unchecked(self, q) -> list[float]:
+        return self._rnea(q, _ZERO4, _ZERO4, self._g)
+
     def _mass_matrix_unchecked(self, q, symmetrize: bool = True) -> np.ndarray:
         """Column j = τ(q, 0, e_j) without gravity. Symmetric in exact arithmetic; by default
         the ~1e-17 round-off asymmetry is averaged out."""

@@ -34,13 +34,12 @@ from pydrake.systems.framework import Diagram, DiagramBuilder, OutputPort
 from pydrake.systems.primitives import Adder, Gain, LogVectorOutput, Multiplexer, Saturation, ZeroOrderHold
 
 from drake_smc.validation import as_finite_vector, require_choice, require_positive
-from drake_smc.wam.parameters import PARAMETER_SET_NAMES, get_parameters
+from drake_smc.wam.parameters import NUM_JOINTS, PARAMETER_SET_NAMES, get_parameters
 from drake_smc.wam.plant import add_wam_plant
 from drake_smc.wam_control.config import ControllerConfig, Nftsmc
 from drake_smc.wam_control.nominal import NominalModelConfig, PlantNominalModel, make_nominal_model
 from drake_smc.wam_control.references import make_sinusoid_reference
 
-NUM_JOINTS = 4
 LOG_NAMES = ("state", "reference", "actuation", "effort_without_gravity", "sliding_surface")
 # How a sampled law (control_period > 0) is held: a ZeroOrderHold of τ, or a discrete controller.
 SAMPLING_MODES = ("zero_order_hold", "discrete_controller")

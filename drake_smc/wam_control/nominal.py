@@ -79,15 +79,14 @@ class ThesisNominalModel(NominalModel):
         self.num_joints = len(params.masses)
 
     def terms(self, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        m = self.model.mass_matrix(q)
-        c = self.model.coriolis(q, qd)
-        g = self.model.gravity(q)
-        return np.asarray(m), np.asarray(c), np.asarray(g)
+        return self.model.dynamics(q, qd)
 
     def torque_and_effort(self, q: np.ndarray, qd: np.ndarray, v: np.ndarray):
-        # Two recursive Newton-Euler passes (τ(q, q̇, v) and G(q)) instead of building M (4 passes).
-        tau = self.model.inverse_dynamics(q, qd, v)
-        return tau, tau - self.model.gravity(q)
+        # Two recursive Newton-Euler passes (τ(q, q̇, v) and G(q)) instead of building M (4 passes),
+        # on the unchecked path: this runs at every integrator stage with the controller's own arrays.
+        ql = q.tolist()
+        tau = np.array(self.model._inverse_dynamics_unchecked(ql, qd.tolist(), list(v)))
+        return tau, tau - np.array(self.model._gravity_unchecked(ql))
 
 
 class PlantNominalModel(NominalModel):
