@@ -12,6 +12,7 @@ from typing import Any
 import markdown
 
 import drake_smc
+from drake_smc.atomic_files import write_text_atomic
 from drake_smc.experiments.base import Table
 from drake_smc.runner import (
     TaskOutcome,
@@ -19,7 +20,6 @@ from drake_smc.runner import (
     _read_record,
     run_dir_for,
     sweep_table,
-    write_text_atomic,
 )
 from drake_smc.scenario import ScenarioFile
 

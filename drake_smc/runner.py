@@ -31,10 +31,9 @@ matplotlib.use("Agg")
 import numpy as np
 
 import drake_smc
+from drake_smc.atomic_files import PARTIAL_MARK, partial_path, write_text_atomic
 from drake_smc.experiments.base import ExperimentResult, Table, jsonable
 from drake_smc.scenario import ScenarioFile, ScenarioPoint, dump_scenario, load_scenario_file
-
-PARTIAL_MARK = ".partial-"
 
 
 @lru_cache(maxsize=1)
@@ -103,17 +102,7 @@ def _read_record(run_dir: Path) -> dict[str, Any] | None:
 
 
 def write_json_atomic(path: Path, data: Any) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}{PARTIAL_MARK}{os.getpid()}-{uuid.uuid4().hex[:8]}")
-    tmp.write_text(json.dumps(jsonable(data), indent=2))
-    os.replace(tmp, path)
-
-
-def write_text_atomic(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}{PARTIAL_MARK}{os.getpid()}-{uuid.uuid4().hex[:8]}")
-    tmp.write_text(text)
-    os.replace(tmp, path)
+    write_text_atomic(path, json.dumps(jsonable(data), indent=2))
 
 
 def render_diagram(diagram: Any, folder: Path, *, max_depth: int | None = None) -> list[str]:
@@ -154,7 +143,7 @@ def _write_result(folder: Path, record: dict[str, Any], result: ExperimentResult
 def _swap_into_place(tmp: Path, final: Path) -> None:
     trash = None
     if final.exists():
-        trash = final.with_name(f".{final.name}{PARTIAL_MARK}old-{uuid.uuid4().hex[:8]}")
+        trash = partial_path(final, f"old-{uuid.uuid4().hex[:8]}")
         os.rename(final, trash)
     os.rename(tmp, final)
     if trash is not None:
@@ -173,7 +162,7 @@ def run_point(scenario_file: ScenarioFile, point: ScenarioPoint, task: Task) -> 
             outcome.metrics = record.get("metrics", {})
             return outcome
     final.parent.mkdir(parents=True, exist_ok=True)
-    tmp = final.with_name(f".{final.name}{PARTIAL_MARK}{os.getpid()}-{uuid.uuid4().hex[:8]}")
+    tmp = partial_path(final)
     start = time.perf_counter()
     try:
         settings = point.scenario.run_settings(duration=task.duration, quick=task.quick)

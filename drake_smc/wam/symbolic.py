@@ -31,6 +31,7 @@ import sys
 import numpy as np
 from pydrake.symbolic import Expression, ExpressionKind, MakeVectorVariable, Variable
 
+from drake_smc.atomic_files import write_text_atomic
 from drake_smc.wam.parameters import NUM_JOINTS, WamParameters, as_parameters
 
 PRUNE_TOLERANCE = 1e-13
@@ -354,10 +355,7 @@ def export_numpy_module(
         raise ValueError("export_numpy_module: give a path for parameter sets other than 'thesis'")
     text = make_numpy_module_source(params, tolerance)
     target = pathlib.Path(path) if path is not None else COMMITTED_MODULE
-    tmp = target.with_suffix(target.suffix + ".tmp")
-    tmp.write_text(text)
-    tmp.replace(target)
-    return target
+    return write_text_atomic(target, text)
 
 
 def main(argv: list[str] | None = None) -> int:

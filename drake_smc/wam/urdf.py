@@ -23,6 +23,7 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
+from drake_smc.atomic_files import write_text_atomic
 from drake_smc.wam.parameters import NUM_JOINTS, WamParameters, as_parameters, get_parameters
 
 URDF_DIR = pathlib.Path(__file__).resolve().parents[2] / "urdf"
@@ -218,8 +219,4 @@ def write_wam_urdf(name: str = "thesis", path: str | pathlib.Path | None = None)
     """Write the generated URDF for ``name`` to ``path`` (default: the committed file)."""
     text = make_wam_urdf(name)
     target = pathlib.Path(path) if path is not None else wam_urdf_path(name)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    tmp = target.with_suffix(target.suffix + ".tmp")
-    tmp.write_text(text)
-    tmp.replace(target)
-    return target
+    return write_text_atomic(target, text)
