@@ -35,20 +35,9 @@ class AdaptiveSmc(SlidingSurfaceController):
     ):
         cfg = config or AdaptiveSmcConfig()
         cfg.validate()
-        super().__init__(model, cfg.surface_slope, [], theta_initial, "controller")
+        super().__init__(model, cfg.surface_slope, cfg.gamma, [], theta_initial, "controller")
         self.config = cfg
         self._k = tuple(map(float, cfg.hitting_gain))
-        self._gamma = float(cfg.gamma)
 
-    def _control(self, t, xh, xd, ad, adaptive):
-        s1, s2, de1, de2 = self._surfaces(xh, xd)
-        th = adaptive[0]
-        f2, f4, g2, g4 = self.model.f_and_g(t, *xh)
-        u1 = -f2 - g2 * th + ad[0] - self._lam[0] * de1 - self._k[0] * sgn(s1)
-        u2 = -f4 - g4 * th + ad[1] - self._lam[1] * de2 - self._k[1] * sgn(s2)
-        return u1, u2
-
-    def _adaptation(self, t, xh, xd, adaptive):
-        s1, s2, _, _ = self._surfaces(xh, xd)
-        g2, g4 = self.model.g_only(t, xh[0], xh[2])
-        return [self._gamma * (s1 * g2 + s2 * g4)]
+    def _hitting(self, s1, s2, e1, e2, adaptive):
+        return self._k[0] * sgn(s1), self._k[1] * sgn(s2)  # (3.3.7)

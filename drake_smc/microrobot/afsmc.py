@@ -76,26 +76,15 @@ class AdaptiveFuzzySmc(SlidingSurfaceController):
     ):
         cfg = config or AfsmcConfig()
         cfg.validate()
-        super().__init__(model, cfg.surface_slope, cfg.fuzzy_initial, theta_initial, "controller")
+        super().__init__(model, cfg.surface_slope, cfg.gamma, cfg.fuzzy_initial, theta_initial, "controller")
         self.config = cfg
         self._inv_alpha = 1.0 / cfg.alpha
-        self._gamma = float(cfg.gamma)
         self._sa, self._sb = float(cfg.s_a), float(cfg.s_b)
 
-    def _control(self, t, xh, xd, ad, adaptive):
-        s1, s2, de1, de2 = self._surfaces(xh, xd)
-        r1, r2, th = adaptive
-        f2, f4, g2, g4 = self.model.f_and_g(t, *xh)
-        u1 = -f2 - g2 * th + ad[0] - self._lam[0] * de1 - r1 * _phi(s1, self._sa, self._sb)
-        u2 = -f4 - g4 * th + ad[1] - self._lam[1] * de2 - r2 * _phi(s2, self._sa, self._sb)
-        return u1, u2
+    def _hitting(self, s1, s2, e1, e2, adaptive):
+        # U_f = r̂ (w_1 - w_3) (3.3.15)
+        return adaptive[0] * _phi(s1, self._sa, self._sb), adaptive[1] * _phi(s2, self._sa, self._sb)
 
-    def _adaptation(self, t, xh, xd, adaptive):
-        s1, s2, _, _ = self._surfaces(xh, xd)
-        g2, g4 = self.model.g_only(t, xh[0], xh[2])
-        ia = self._inv_alpha
-        return [
-            ia * s1 * _phi(s1, self._sa, self._sb),
-            ia * s2 * _phi(s2, self._sa, self._sb),
-            self._gamma * (s1 * g2 + s2 * g4),
-        ]
+    def _gain_rates(self, s1, s2):
+        ia = self._inv_alpha  # (3.3.28)
+        return [ia * s1 * _phi(s1, self._sa, self._sb), ia * s2 * _phi(s2, self._sa, self._sb)]

@@ -11,7 +11,7 @@ V = ½ Σ (e_1² + e_2²) + θ̃²/(2γ) gives V̇ = -Σ (k_1 e_1² + k_2 e_2²)
 
 import dataclasses as dc
 
-from drake_smc.microrobot.controller_base import MicroRobotController
+from drake_smc.microrobot.controller_base import SlidingSurfaceController
 from drake_smc.microrobot.model import MicroRobotModel
 from drake_smc.validation import require_positive
 
@@ -28,9 +28,10 @@ class AdaptiveBacksteppingConfig:
         require_positive("gamma", self.gamma, allow_zero=True)
 
 
-class AdaptiveBackstepping(MicroRobotController):
-    """Continuous state (θ̂). Extra output ``backstepping_error`` (e_2, e_4) (the virtual-control
-    errors, the counterpart of the SMC's sliding surfaces)."""
+class AdaptiveBackstepping(SlidingSurfaceController):
+    """Continuous state (θ̂). Extra output ``backstepping_error`` (e_2, e_4), the virtual-control
+    errors, the counterpart of the SMC's sliding surfaces. e_2 = ė_1 + k_1 e_1 is the surface of
+    slope k_1, so the law is the shared structure with hitting term e_1 + k_2 e_2."""
 
     def __init__(
         self,
@@ -40,29 +41,10 @@ class AdaptiveBackstepping(MicroRobotController):
     ):
         cfg = config or AdaptiveBacksteppingConfig()
         cfg.validate()
-        super().__init__(model, [], theta_initial, "controller")
+        k1 = float(cfg.k1)
+        super().__init__(model, (k1, k1), cfg.gamma, [], theta_initial, "controller", surface_port="backstepping_error")
         self.config = cfg
-        self._k1, self._k2, self._gamma = float(cfg.k1), float(cfg.k2), float(cfg.gamma)
-        self.DeclareVectorOutputPort("backstepping_error", 2, self.CalcBacksteppingError)
+        self._k2 = float(cfg.k2)
 
-    def _z2(self, xh, xd):
-        e1, de1, e3, de3 = self.errors(xh, xd)
-        return e1, de1, de1 + self._k1 * e1, e3, de3, de3 + self._k1 * e3
-
-    def _control(self, t, xh, xd, ad, adaptive):
-        e1, de1, z2, e3, de3, z4 = self._z2(xh, xd)
-        th = adaptive[0]
-        f2, f4, g2, g4 = self.model.f_and_g(t, *xh)
-        k1, k2 = self._k1, self._k2
-        u1 = -f2 - g2 * th + ad[0] - k1 * de1 - e1 - k2 * z2
-        u2 = -f4 - g4 * th + ad[1] - k1 * de3 - e3 - k2 * z4
-        return u1, u2
-
-    def _adaptation(self, t, xh, xd, adaptive):
-        _, _, z2, _, _, z4 = self._z2(xh, xd)
-        g2, g4 = self.model.g_only(t, xh[0], xh[2])
-        return [self._gamma * (z2 * g2 + z4 * g4)]
-
-    def CalcBacksteppingError(self, context, output):
-        _, _, z2, _, _, z4 = self._z2(self._xh.Eval(context).tolist(), self._xd.Eval(context).tolist())
-        output.SetFromVector([z2, z4])
+    def _hitting(self, s1, s2, e1, e2, adaptive):
+        return e1 + self._k2 * s1, e2 + self._k2 * s2

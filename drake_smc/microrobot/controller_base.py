@@ -92,26 +92,52 @@ class MicroRobotController(LeafSystem):
 
 
 class SlidingSurfaceController(MicroRobotController):
-    """A controller on the surfaces s_i = ė_i + λ_i e_i (3.3.1), λ = ``surface_slope`` (1/s), with the
-    extra output ``sliding_surface`` (s_1, s_2), m/s."""
+    """The structure all three controllers share, per axis i with surface s_i = ė_i + λ_i e_i (3.3.1):
+
+    ``U_i = -f - g θ̂ + ẍ_d,i - λ_i ė_i - H_i`` (the equivalent control (3.3.6) minus a hitting
+    term H) and ``θ̂̇ = γ (s_1 g_2 + s_2 g_4)`` (3.3.11). Subclasses give ``_hitting(s1, s2, e1, e2,
+    adaptive) -> (H_1, H_2)`` and, for adaptive states before θ̂, ``_gain_rates(s1, s2) -> list``.
+    The surfaces are an output, ``surface_port`` (s_1, s_2), m/s.
+    """
 
     def __init__(
         self,
         model: MicroRobotModel,
         surface_slope,
+        gamma: float,
         adaptive_initial: list[float],
         theta_initial: float | None,
         name: str,
+        surface_port: str = "sliding_surface",
     ):
         super().__init__(model, adaptive_initial, theta_initial, name)
         self._lam = tuple(map(float, surface_slope))
-        self.DeclareVectorOutputPort("sliding_surface", 2, self.CalcSlidingSurface)
+        self._gamma = float(gamma)
+        self.DeclareVectorOutputPort(surface_port, 2, self.CalcSlidingSurface)
 
-    def _surfaces(self, xh, xd) -> tuple[float, float, float, float]:
-        """(s_1, s_2, ė_1, ė_2)."""
+    def _surfaces(self, xh, xd) -> tuple[float, float, float, float, float, float]:
+        """(s_1, s_2, e_1, ė_1, e_2, ė_2)."""
         e1, de1, e2, de2 = self.errors(xh, xd)
-        return linear_surface(e1, de1, self._lam[0]), linear_surface(e2, de2, self._lam[1]), de1, de2
+        return linear_surface(e1, de1, self._lam[0]), linear_surface(e2, de2, self._lam[1]), e1, de1, e2, de2
+
+    def _hitting(self, s1, s2, e1, e2, adaptive) -> tuple[float, float]:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def _gain_rates(self, s1, s2) -> list[float]:
+        return []
+
+    def _control(self, t, xh, xd, ad, adaptive):
+        s1, s2, e1, de1, e2, de2 = self._surfaces(xh, xd)
+        th = adaptive[-1]
+        f2, f4, g2, g4 = self.model.f_and_g(t, *xh)
+        h1, h2 = self._hitting(s1, s2, e1, e2, adaptive)
+        return -f2 - g2 * th + ad[0] - self._lam[0] * de1 - h1, -f4 - g4 * th + ad[1] - self._lam[1] * de2 - h2
+
+    def _adaptation(self, t, xh, xd, adaptive):
+        s1, s2 = self._surfaces(xh, xd)[:2]
+        g2, g4 = self.model.g_only(t, xh[0], xh[2])
+        return [*self._gain_rates(s1, s2), self._gamma * (s1 * g2 + s2 * g4)]
 
     def CalcSlidingSurface(self, context, output):
-        s1, s2, _, _ = self._surfaces(self._xh.Eval(context).tolist(), self._xd.Eval(context).tolist())
+        s1, s2 = self._surfaces(self._xh.Eval(context).tolist(), self._xd.Eval(context).tolist())[:2]
         output.SetFromVector([s1, s2])
