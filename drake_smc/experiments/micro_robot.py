@@ -8,6 +8,7 @@ from matplotlib.figure import Figure
 
 from drake_smc.experiments.base import ExperimentResult, RunSettings, Table
 from drake_smc.metrics import mean_abs, time_average, total_variation_rate
+from drake_smc.microrobot import forces
 from drake_smc.microrobot.afsmc import AfsmcConfig
 from drake_smc.microrobot.diagram import (
     CONTROLLER_NAMES,
@@ -167,12 +168,13 @@ class MicroRobotTracking:
             self._simulate(CONTROLLER_NAMES[name](), settings) for name in self.compare_with if name != main.label
         ]
         params = self.parameters()
-        metrics = self._metrics(main, params)
-        for other in others:
-            for k, v in self._metrics(other, params).items():
+        per_run = [self._metrics(run, params) for run in (main, *others)]
+        metrics = dict(per_run[0])
+        for other, other_metrics in zip(others, per_run[1:]):
+            for k, v in other_metrics.items():
                 if not k.startswith("thesis_"):
                     metrics[f"{other.label}_{k}"] = v
-        table = self._table([main, *others], params)
+        table = self._table([main, *others], per_run)
         logs = {
             "t": main.t,
             "state": main.state,
@@ -238,14 +240,13 @@ class MicroRobotTracking:
                 m[f"thesis_{k}"] = v
         return m
 
-    def _table(self, runs: list[_Run], params) -> Table:
+    def _table(self, runs: list[_Run], per_run: list[dict]) -> Table:
         cols = ["controller"]
         for k, unit in zip(("e_x", "e_z", "u_x", "u_z"), ("µm", "µm", "mT/m", "mT/m")):
             cols += [f"mean |{k}| ({unit}) ours", f"mean |{k}| ({unit}) thesis"]
         cols += ["max |u| (mT/m)", "ε̂ final (-)", "chattering u_x after steady_start (T/m/s)"]
         rows = []
-        for run in runs:
-            m = self._metrics(run, params)
+        for run, m in zip(runs, per_run):
             row = [_LABELS[run.label]]
             for k in METRIC_KEYS:
                 row += [m[k], m.get(f"thesis_{k}", float("nan"))]
@@ -352,7 +353,8 @@ def force_balance_gradient(params: MicroRobotParameters, with_ratio: bool = True
     """Vertical gradient balancing the apparent weight (3.4.2), T/m: (ρ - ρ_f) g / (τ_m M) with the
     ferromagnetic ratio of the magnetic force (2.2.19), or (ρ - ρ_f) g / M as (3.4.2) prints it."""
     ratio = params.ferromagnetic_ratio if with_ratio else 1.0
-    return (params.density - params.blood_density) * params.gravity / (ratio * params.magnetization)
+    weight_per_volume = forces.apparent_weight(1.0, params.density, params.blood_density, params.gravity)  # N/m³
+    return weight_per_volume / (ratio * params.magnetization)
 
 
 @dc.dataclass

@@ -8,6 +8,7 @@ is the magnetic material's density of Table 3.3.
 import dataclasses as dc
 import math
 
+from drake_smc.microrobot import forces
 from drake_smc.validation import require_choice, require_in_range, require_positive
 
 
@@ -95,8 +96,7 @@ class MicroRobotParameters:
     @property
     def density(self) -> float:
         """ρ = τ_m ρ_m + (1 - τ_m) ρ_poly, kg/m³ (after 2.2.11)."""
-        t = self.ferromagnetic_ratio
-        return t * self.magnetic_density + (1.0 - t) * self.polymer_density
+        return forces.robot_density(self.ferromagnetic_ratio, self.magnetic_density, self.polymer_density)
 
     @property
     def volume(self) -> float:
