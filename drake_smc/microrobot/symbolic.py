@@ -33,7 +33,9 @@ from pydrake import symbolic as sym
 from pydrake.systems.primitives import SymbolicVectorSystem
 
 from drake_smc.microrobot.afsmc import AfsmcConfig
+from drake_smc.microrobot.controller_base import MicroRobotController
 from drake_smc.microrobot.model import MicroRobotModel
+from drake_smc.sliding import linear_surface
 
 
 def _where(cond, a, b):
@@ -239,9 +241,8 @@ def symbolic_afsmc(model: MicroRobotModel, config: AfsmcConfig | None, theta_ini
     f2, f4, g2, g4 = w[10:]
     lam1, lam2 = map(float, cfg.surface_slope)
     sa, sb = float(cfg.s_a), float(cfg.s_b)
-    de1, de2 = xh[1] - xd[2], xh[3] - xd[3]
-    s1 = de1 + lam1 * (xh[0] - xd[0])
-    s2 = de2 + lam2 * (xh[2] - xd[1])
+    e1, de1, e2, de2 = MicroRobotController.errors(xh, xd)  # (3.2.5)-(3.2.6)
+    s1, s2 = linear_surface(e1, de1, lam1), linear_surface(e2, de2, lam2)  # (3.3.1)
     p1 = fuzzy_phi(s1, sa, sb, SYMBOLIC_OPS)
     p2 = fuzzy_phi(s2, sa, sb, SYMBOLIC_OPS)
     u1 = -f2 - g2 * th + acc[0] - lam1 * de1 - r1 * p1
