@@ -432,11 +432,12 @@ class TsmSingularityStudy:
                 singularity_state=np.asarray(err.state).tolist(),
                 singularity_message=str(err),
             )
-        logs = {f"tsm_{k}": v for k, v in loop.logs(context).items()}
+        tsm_logs = loop.logs(context)
+        logs = {f"tsm_{k}": v for k, v in tsm_logs.items()}
         m["tsm_max_abs_logged_control"] = (
             float(np.max(np.abs(logs["tsm_actuation"]))) if logs["tsm_actuation"].size else math.nan
         )
-        figs = _plot_second_order(loop.logs(context), "TSM (5.2.4)")
+        figs = _plot_second_order(tsm_logs, "TSM (5.2.4)")
         figs = {f"tsm_{k}": v for k, v in figs.items()}
         if self.compare_nftsm:
             nft = NftsmController(self.nftsm_alpha, self.beta, self.p, self.q, self.nftsm_k, self.nftsm_zeta, self.eps)

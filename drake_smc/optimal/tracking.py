@@ -124,11 +124,17 @@ def blood_velocity(t: float, p: TrackingModelParameters) -> tuple[float, float]:
     return v * math.cos(half), v * math.sin(half)
 
 
-def reference(t: float, amplitude: float = 0.01, omega: float = 5.5 / 2) -> np.ndarray:
+def reference_components(t: float, amplitude: float = 0.01, omega: float = 5.5 / 2) -> tuple[float, ...]:
     """``x_d = 0.01 sin(5.5t/2)``, ``z_d = 0.01 cos(5.5t/2)`` (§6.7.3) with their derivatives:
-    ``[x_d, ẋ_d, ẍ_d, z_d, ż_d, z̈_d]`` (m, m/s, m/s²)."""
-    s, c = math.sin(omega * t), math.cos(omega * t)
-    return amplitude * np.array([s, omega * c, -(omega**2) * s, c, -omega * s, -(omega**2) * c])
+    ``(x_d, ẋ_d, ẍ_d, z_d, ż_d, z̈_d)`` (m, m/s, m/s²) as floats (the controllers' per-stage path)."""
+    s, c = amplitude * math.sin(omega * t), amplitude * math.cos(omega * t)
+    w2 = omega * omega
+    return s, omega * c, -w2 * s, c, -omega * s, -w2 * c
+
+
+def reference(t: float, amplitude: float = 0.01, omega: float = 5.5 / 2) -> np.ndarray:
+    """:func:`reference_components` as an array ``[x_d, ẋ_d, ẍ_d, z_d, ż_d, z̈_d]``."""
+    return np.array(reference_components(t, amplitude, omega))
 
 
 def drag_drift(v: float, k1: float, k2: float) -> float:
@@ -187,12 +193,12 @@ class TrackingReference(LeafSystem):
         self.set_name("reference")
 
     def CalcDesiredState(self, context: Context, output: BasicVector) -> None:
-        r = reference(context.get_time())
-        output.SetFromVector(r[[0, 1, 3, 4]])
+        x, dx, _, z, dz, _ = reference_components(context.get_time())
+        output.SetFromVector([x, dx, z, dz])
 
     def CalcDesiredAcceleration(self, context: Context, output: BasicVector) -> None:
-        r = reference(context.get_time())
-        output.SetFromVector(r[[2, 5]])
+        r = reference_components(context.get_time())
+        output.SetFromVector([r[2], r[5]])
 
 
 class MagneticGradientCommand(LeafSystem):
@@ -276,7 +282,7 @@ def make_tracking_diagram(
     def error_drift(k1: float, k2: float, vel_index: int):
         # f_e(e, t) = f(e_2 + ẋ_d(t)) - f(ẋ_d(t)): the error-dynamics drift of (6.7.5), f_e(0, t) = 0
         def fe(e: np.ndarray, t: float) -> float:
-            vd = reference(t)[vel_index]
+            vd = reference_components(t)[vel_index]
             return drag_drift(e[1] + vd, k1, k2) - drag_drift(vd, k1, k2)
 
         return fe
