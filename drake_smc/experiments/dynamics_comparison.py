@@ -46,15 +46,7 @@ class DynamicsComparison:
         diagram = builder.Build()
         diagram.set_name(f"wam_{self.params}")
 
-        metrics: dict = {"params": self.params, "samples": samples}
-        for k, q in report.quantities.items():
-            metrics[f"max_abs_error_{k}"] = q.max_abs_error
-            metrics[f"max_rel_error_{k}"] = q.max_rel_error
-            metrics[f"plant_per_call_us_{k}"] = q.plant_us
-            metrics[f"thesis_per_call_us_{k}"] = q.thesis_us
-        metrics["max_rel_error"] = report.max_rel_error
-        metrics["rel_tolerance"] = REL_TOLERANCE
-        metrics["passed"] = bool(report.passed)
+        metrics: dict = {"params": self.params, "samples": samples, **report.metrics(), "rel_tolerance": REL_TOLERANCE}
 
         logs = {f"rel_error_{k}": report.rel_errors[k] for k in QUANTITIES}
         return ExperimentResult(

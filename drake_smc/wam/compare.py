@@ -111,15 +111,17 @@ class DynamicsComparison:
             ),
         )
 
-    def metrics(self) -> dict[str, float]:
-        out: dict[str, float] = {}
+    def metrics(self) -> dict[str, float | bool]:
+        """Errors and per-call times by quantity. (Times of the thesis's model are named
+        ``newton_euler_*``: a ``thesis_`` prefix means "the thesis's value" in run metrics.)"""
+        out: dict[str, float | bool] = {}
         for k, q in self.quantities.items():
             out[f"max_abs_error_{k}"] = float(q.max_abs_error)
             out[f"max_rel_error_{k}"] = float(q.max_rel_error)
-            out[f"plant_us_{k}"] = float(q.plant_us)
-            out[f"thesis_us_{k}"] = float(q.thesis_us)
+            out[f"plant_per_call_us_{k}"] = float(q.plant_us)
+            out[f"newton_euler_per_call_us_{k}"] = float(q.thesis_us)
         out["max_rel_error"] = float(self.max_rel_error)
-        out["passed"] = float(self.passed)
+        out["passed"] = bool(self.passed)
         return out
 
 

@@ -20,13 +20,6 @@ def _four(value: float) -> list[float]:
     return [float(value)] * 4
 
 
-def _gain(name: str, value: list[float], n: int) -> np.ndarray:
-    arr = np.asarray(value, dtype=float).ravel()
-    if arr.size == 1:
-        arr = np.full(n, arr[0])
-    return laws.check_gains(name, arr, n)
-
-
 @dc.dataclass
 class Backstepping:
     """Backstepping (4.4.11): gains K1 = diag(k1), K2 = diag(k2), 1/s."""
@@ -35,14 +28,14 @@ class Backstepping:
     k2: list[float] = dc.field(default_factory=lambda: _four(5.0))
 
     def make(self, nominal: NominalModel | None, n: int = 4, update_period: float = 0.0) -> controllers.Backstepping:
-        return controllers.Backstepping(_gain("k1", self.k1, n), _gain("k2", self.k2, n), nominal, n, update_period)
+        return controllers.Backstepping(self.k1, self.k2, nominal, n, update_period)
 
     def label(self) -> str:
         return "Backstepping"
 
     def surface_velocity_error(self, e: np.ndarray) -> np.ndarray:
         """ė with e2 = ė + K1 e = 0."""
-        return -_gain("k1", self.k1, e.size) * e
+        return -laws.check_gains("k1", self.k1, e.size) * e
 
 
 @dc.dataclass
@@ -57,16 +50,14 @@ class BoundaryLayerSmc:
     def make(
         self, nominal: NominalModel | None, n: int = 4, update_period: float = 0.0
     ) -> controllers.BoundaryLayerSmc:
-        return controllers.BoundaryLayerSmc(
-            _gain("lam", self.lam, n), _gain("k", self.k, n), self.eps, nominal, n, self.switching, update_period
-        )
+        return controllers.BoundaryLayerSmc(self.lam, self.k, self.eps, nominal, n, self.switching, update_period)
 
     def label(self) -> str:
         return "SMC" if self.switching != "sign" else "SMC (sgn)"
 
     def surface_velocity_error(self, e: np.ndarray) -> np.ndarray:
         """ė on S = ė + λe = 0 (4.4.13)."""
-        return -_gain("lam", self.lam, e.size) * e
+        return -laws.check_gains("lam", self.lam, e.size) * e
 
 
 @dc.dataclass
@@ -86,8 +77,8 @@ class Ntsmc:
         self, nominal: NominalModel | None, n: int = 4, update_period: float = 0.0
     ) -> controllers.NonsingularTerminalSmc:
         return controllers.NonsingularTerminalSmc(
-            _gain("b", self.b, n),
-            _gain("k", self.k, n),
+            self.b,
+            self.k,
             self.p,
             self.q,
             self.eps,
@@ -104,7 +95,7 @@ class Ntsmc:
 
     def surface_velocity_error(self, e: np.ndarray) -> np.ndarray:
         """ė on s = e + B sig^{p/q}(ė) = 0 (5.2.7)."""
-        return laws.surface_velocity_error(e, np.zeros(e.size), _gain("b", self.b, e.size), self.p, self.q)
+        return laws.surface_velocity_error(e, np.zeros(e.size), laws.check_gains("b", self.b, e.size), self.p, self.q)
 
 
 @dc.dataclass
@@ -128,8 +119,8 @@ class Nftsmc:
         self, nominal: NominalModel | None, n: int = 4, update_period: float = 0.0
     ) -> controllers.NonsingularFastTerminalSmc:
         kw = dict(
-            b=_gain("b", self.b, n),
-            k=_gain("k", self.k, n),
+            b=self.b,
+            k=self.k,
             p=self.p,
             q=self.q,
             eps=self.eps,
@@ -141,8 +132,8 @@ class Nftsmc:
             update_period=update_period,
         )
         if self.alpha_rule:
-            return controllers.NonsingularFastTerminalSmc(error_bound=_gain("error_bound", self.error_bound, n), **kw)
-        return controllers.NonsingularFastTerminalSmc(a=_gain("a", self.a, n), **kw)
+            return controllers.NonsingularFastTerminalSmc(error_bound=self.error_bound, **kw)
+        return controllers.NonsingularFastTerminalSmc(a=self.a, **kw)
 
     def label(self) -> str:
         return "NFTSMC"
@@ -151,11 +142,11 @@ class Nftsmc:
         """ė on S = 0 of (5.5.2), with this config's A (or the α rule's)."""
         n = e.size
         a = (
-            laws.nftsm_alpha(_gain("error_bound", self.error_bound, n), self.p, self.q)
+            laws.nftsm_alpha(laws.check_gains("error_bound", self.error_bound, n), self.p, self.q)
             if self.alpha_rule
-            else _gain("a", self.a, n)
+            else laws.check_gains("a", self.a, n)
         )
-        return laws.surface_velocity_error(e, a, _gain("b", self.b, n), self.p, self.q)
+        return laws.surface_velocity_error(e, a, laws.check_gains("b", self.b, n), self.p, self.q)
 
 
 ControllerConfig = Backstepping | BoundaryLayerSmc | Ntsmc | Nftsmc

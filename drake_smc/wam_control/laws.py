@@ -240,10 +240,11 @@ def nftsm_alpha(error_bound: np.ndarray | float, p: int, q: int) -> np.ndarray:
 
 
 def check_gains(name: str, value, size: int, *, allow_zero: bool = False) -> np.ndarray:
-    """A diagonal gain as a length-``size`` vector (a scalar is broadcast), checked positive."""
+    """A diagonal gain as a length-``size`` vector (a scalar or one-element list is broadcast),
+    checked positive."""
     arr = np.asarray(value, dtype=float)
-    if arr.ndim == 0:
-        arr = np.full(size, float(arr))
+    if arr.size == 1:
+        arr = np.full(size, float(arr.ravel()[0]))
     arr = as_finite_vector(name, arr, size)
     require_positive(name, arr, allow_zero=allow_zero)
     return arr
