@@ -12,14 +12,18 @@ import sys
 from drake_smc.wam.parameters import PARAMETER_SET_NAMES
 
 
+def _unknown_parameter_set(name: str) -> bool:
+    """Print the error (naming the known sets) and return True if ``name`` is not one of them."""
+    if name in PARAMETER_SET_NAMES:
+        return False
+    print(f"error: unknown parameter set {name!r}; known: {', '.join(PARAMETER_SET_NAMES)}", file=sys.stderr)
+    return True
+
+
 def _cmd_urdf(args: argparse.Namespace) -> int:
     from drake_smc.wam.urdf import write_wam_urdf
 
-    if args.params not in PARAMETER_SET_NAMES:
-        print(
-            f"error: unknown parameter set {args.params!r}; known: {', '.join(PARAMETER_SET_NAMES)}",
-            file=sys.stderr,
-        )
+    if _unknown_parameter_set(args.params):
         return 2
     try:
         path = write_wam_urdf(args.params, args.output)
@@ -33,11 +37,7 @@ def _cmd_urdf(args: argparse.Namespace) -> int:
 def _cmd_compare(args: argparse.Namespace) -> int:
     from drake_smc.wam.compare import compare_dynamics
 
-    if args.params not in PARAMETER_SET_NAMES:
-        print(
-            f"error: unknown parameter set {args.params!r}; known: {', '.join(PARAMETER_SET_NAMES)}",
-            file=sys.stderr,
-        )
+    if _unknown_parameter_set(args.params):
         return 2
     if args.samples < 1:
         print(f"error: --samples must be >= 1, got {args.samples}", file=sys.stderr)
