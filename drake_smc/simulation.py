@@ -71,8 +71,13 @@ def simulate(
     if not (np.isfinite(duration) and duration > 0):
         raise ValueError(f"duration must be finite and > 0 s, got {duration}")
     simulator = Simulator(diagram, context) if context is not None else Simulator(diagram)
-    ApplySimulatorConfig(config or SimulatorConfig(), simulator)
+    config = config or SimulatorConfig()
+    ApplySimulatorConfig(config, simulator)
     root = simulator.get_mutable_context()
+    # Witness functions are isolated only when the context has an accuracy; ApplySimulatorConfig
+    # sets the integrator's, not the context's.
+    if root.get_accuracy() is None and config.accuracy > 0:
+        root.SetAccuracy(config.accuracy)
     diverged: dict[str, object] = {}
 
     discrete_groups = range(root.num_discrete_state_groups())

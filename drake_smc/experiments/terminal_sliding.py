@@ -6,6 +6,7 @@
 - :class:`FirstOrderSmcExample`: Figs 1.1 and 1.2, ``sgn`` vs boundary layer chattering.
 """
 
+import copy
 import dataclasses as dc
 import math
 
@@ -52,13 +53,9 @@ def _thesis_row(x0: float) -> tuple[float, float, float]:
 
 
 def _witness_config(simulator: SimulatorConfig) -> SimulatorConfig:
-    """Witness isolation needs error control; keep the scenario's scheme and accuracy."""
-    cfg = SimulatorConfig(
-        integration_scheme=simulator.integration_scheme,
-        max_step_size=simulator.max_step_size,
-        accuracy=simulator.accuracy,
-        use_error_control=True,
-    )
+    """Witness isolation needs error control; keep everything else of the scenario's config."""
+    cfg = copy.copy(simulator)
+    cfg.use_error_control = True
     return cfg
 
 
@@ -418,7 +415,6 @@ class TsmSingularityStudy:
         )
         loop = make_closed_loop(plant, ctrl, logging_period=settings.logging_period, name="tsm_5_2_4")
         context = loop.initial_context(self.x_initial)
-        context.SetAccuracy(settings.simulator.accuracy or 1e-6)  # for the zero-crossing witness
         m: dict = {"x_initial": list(self.x_initial)}
         try:
             simulate(loop.diagram, settings.duration, _witness_config(settings.simulator), context=context)

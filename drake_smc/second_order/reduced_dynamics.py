@@ -106,8 +106,9 @@ def simulate_reduced_dynamics(
 ) -> ReducedDynamicsRun:
     """Simulate (5.3.3) from ``x1_initial`` until ``|x1| = tolerance`` (or ``max_duration``).
 
-    The witness is localised to the integrator's accuracy (``config.accuracy``, also set in
-    the context, which witness isolation needs). ``alpha = 0`` is the NTSM.
+    The witness is localised to the integrator's accuracy (``config.accuracy``, which
+    :func:`~drake_smc.simulation.simulate` also gives the context, as witness isolation needs).
+    ``alpha = 0`` is the NTSM.
     """
     config = config or SimulatorConfig(integration_scheme="runge_kutta3", accuracy=1e-8, max_step_size=0.01)
     builder = DiagramBuilder()
@@ -117,7 +118,6 @@ def simulate_reduced_dynamics(
     diagram = builder.Build()
     diagram.set_name("nftsm_reduced_dynamics" if alpha > 0 else "ntsm_reduced_dynamics")
     context = diagram.CreateDefaultContext()
-    context.SetAccuracy(config.accuracy if config.accuracy > 0 else 1e-8)
     system.set_initial_state(system.GetMyMutableContextFromRoot(context), x1_initial)
     simulate(diagram, max_duration, config, context=context)
     log = logger.FindLog(context)

@@ -11,7 +11,8 @@ watching the state is not enough: the controller itself raises :class:`ControlSi
 An error-controlled integrator may step across ``x1 = 0`` without evaluating the law close
 enough to exceed any fixed bound, so a witness function on ``x1`` also localises every zero
 crossing and raises there if ``|x2| > crossing_velocity_tolerance`` (the singular condition
-itself). Witness isolation needs the context's accuracy set (``context.SetAccuracy``).
+itself). Witness isolation needs the context's accuracy, which ``simulation.simulate`` sets from
+the simulator config.
 """
 
 from __future__ import annotations
