@@ -16,7 +16,7 @@ from drake_smc.optimal.comparison import (
     hjb_value_example1,
 )
 from drake_smc.optimal.controller import OptimalSlidingModeController
-from drake_smc.optimal.cost import RunningCost
+from drake_smc.optimal.cost import RunningCost, state_cost
 from drake_smc.optimal.examples_systems import (
     AddSinusoidalDisturbance,
     Example1Plant,
@@ -98,15 +98,11 @@ def example_design(example: int) -> ExampleDesign:
     raise ValueError(f"example must be 1 or 2, got {example}")
 
 
-def _state_cost(x: np.ndarray) -> float:
-    return 0.5 * float(np.dot(x, x))
-
-
 def _controller(example: int, name: str, design: ExampleDesign):
     drift = example1_drift if example == 1 else example2_drift
     if name == "optimal_smc":
         return OptimalSlidingModeController(
-            c=design.c, M=design.M, epsilon=design.epsilon, f=drift, L=_state_cost, w0=design.w0
+            c=design.c, M=design.M, epsilon=design.epsilon, f=drift, L=state_cost, w0=design.w0
         )
     if name == "smc":
         return BoundaryLayerSlidingModeController(

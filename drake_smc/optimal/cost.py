@@ -10,9 +10,14 @@ import numpy as np
 from pydrake.systems.framework import Context, LeafSystem
 
 
+def state_cost(x: np.ndarray) -> float:
+    """``½|x|²``: the state part of J_1 and J_2, and the critic's running cost L(x) of §6.6-6.7."""
+    return 0.5 * float(np.dot(x, x))
+
+
 def running_costs(x: np.ndarray, u: np.ndarray) -> tuple[float, float]:
     """Integrands ``(½|x|² + |u|², ½|x|²)`` of J_1 and J_2."""
-    q = 0.5 * float(np.dot(x, x))
+    q = state_cost(x)
     return q + float(np.dot(u, u)), q
 
 

@@ -32,7 +32,7 @@ from drake_smc.microrobot.forces import (
     wall_effect_ratio,
 )
 from drake_smc.optimal.controller import OptimalSlidingModeController
-from drake_smc.optimal.cost import RunningCost
+from drake_smc.optimal.cost import RunningCost, state_cost
 from drake_smc.validation import as_finite_vector, require_positive
 
 
@@ -257,10 +257,6 @@ class TrackingDesign:
         as_finite_vector("design.x0", self.x0, 4)
 
 
-def _error_cost(e: np.ndarray) -> float:
-    return 0.5 * float(np.dot(e, e))
-
-
 def make_tracking_diagram(
     params: TrackingModelParameters, design: TrackingDesign, logging_period: float | None = None
 ) -> tuple[Diagram, dict]:
@@ -294,7 +290,7 @@ def make_tracking_diagram(
             M=design.M[axis],
             epsilon=design.epsilon[axis],
             f=error_drift(k1, k2, vel),
-            L=_error_cost,
+            L=state_cost,
             w0=w0,
         )
         name = "controller_x" if axis == 0 else "controller_z"
